@@ -208,7 +208,7 @@ def test_general_path_converges_at_fourth_order_as_the_step_halves():
     s = TwoSpans(15.0, 12000.0, 1.2e10, 3, 0.02)
     tr = AxleTrain("t", [0.0, 2.5, 15.0, 17.5], [170e3, 170e3, 150e3, 150e3])
     V, x = 300 / 3.6, 0.4 * s.length
-    k = ml._get_kernels()
+    k = ml._get_general_kernels()
     table = ml.shape_table(s)
     t_end = ml.analysis_duration(s, tr, V)
     phi = s.shapes(np.array([x]))[0]

@@ -312,7 +312,7 @@ def _general_history(structure, train, speed: float, n: int, position_m: float, 
     phi = _output_shape(structure, position_m) if row is None else np.asarray(row, dtype=float)
     rows = np.ascontiguousarray(phi[None, :])
     table = shape_table(structure)
-    k = _get_kernels()
+    k = _get_general_kernels()
     f_free = float(np.max(structure.frequencies))
     fine = k.general_steps(V, t_end, table.step_length, f_free, SAMPLES_PER_PERIOD)
     sub = max(1, -(-fine // n))
@@ -412,17 +412,18 @@ def simulate(structure, train, speed: float, options=None):
 # ---------------------------------------------------------------------------
 # fast sweep maxima (numba)
 # ---------------------------------------------------------------------------
-_kernels = None
-
-
 def _get_kernels():
-    """Compile (or load from cache) the numba kernels on first use."""
-    global _kernels
-    if _kernels is None:
-        from . import _moving_loads_kernels as k
+    """The sine-mode numba kernels, compiled (or loaded from cache) on first use."""
+    from . import _moving_loads_kernels as k
 
-        _kernels = k
-    return _kernels
+    return k
+
+
+def _get_general_kernels():
+    """The any-shape numba kernels, compiled (or loaded from cache) on first use."""
+    from . import _general_load_kernels as k
+
+    return k
 
 
 def _check_speeds(speeds) -> np.ndarray:
@@ -568,6 +569,7 @@ def sweep_outputs(structure, train, speeds, rows, twist=None,
         args = (v, pos, loads, L, nums, inv_mass, omegas, zetas, R, n_out, tail, spp, out)
         _run(k.sine_sweep_serial, k.sine_sweep_parallel, steps * work_rows, v.size, args)
         return out
+    k = _get_general_kernels()
     table = shape_table(structure, keep)
     f_free = float(omegas.max() / (2.0 * math.pi))
     steps = 0
