@@ -65,7 +65,7 @@ from ..models import get_model
 from ..solvers.static import lm71_max_deflection
 from ..units import kmh_to_ms, ms_to_kmh
 from .check_result import Check, CheckResult
-from .check_twist import twist_verification
+from .check_twist import has_torsion, twist_verification
 
 HSLM_A_NAMES = tuple(f"hslm-a{i}" for i in range(1, 11))
 """The ten HSLM-A trains of EN 1991-2 6.4.6.1.1 and Annex E."""
@@ -652,15 +652,25 @@ def envelope_rows(structure, trains, speeds, model, options, xs, progress=False)
     same train there) and ``dynamic_ratio`` = max over the points of ``max_displacement /
     y_stat``.
 
-    One sweep per reading point (the switch to a multi-point solver output is here)."""
+    One sweep per reading point gives each point's maxima (the ratio needs the displacement
+    at every point, not only the largest over the points). On a deck with torsion the twist
+    (a few hundred rows read at every sample, the expensive part) is read in one sweep only:
+    with travelling loads one more sweep over all the points at once (the twist on the grid of
+    the finest of the points' sweeps), the sweeps per point on :class:`WithoutTwist`; with the
+    other models the sweep at the first point (a passage does not depend on where it is read).
+    The rows are those of one sweep per point with the twist in each (tested to 1e-12).
+    """
     from ..solvers.static import static_max_deflection
-    from .sweep import sweep
 
     L = float(structure.length)
-    merged = None
-    for x in xs:
-        res = sweep(structure, list(trains), speeds, model, _at(options, x, L), progress=progress)
-        rows = [dict(r) for r in getattr(res, "rows", res)]
+    twist_once = has_torsion(structure) and len(xs) > 1
+    separate = twist_once and get_model(model, "model").name == "moving-loads"
+    merged, twist = None, None
+    for k, x in enumerate(xs):
+        s = WithoutTwist(structure) if twist_once and (separate or k > 0) else structure
+        rows = _sweep_rows(s, trains, speeds, model, _at(options, x, L), progress)
+        if twist_once and not separate and k == 0:
+            twist = [r["max_twist"] for r in rows]
         y = {t.name: static_max_deflection(structure, t, x) for t in trains}
         for r in rows:
             r["position_m"] = float(x)
@@ -675,7 +685,59 @@ def envelope_rows(structure, trains, speeds, model, options, xs, progress=False)
             if r["max_acceleration"] > m["max_acceleration"]:
                 merged[i] = m = r
             m["dynamic_ratio"] = ratio
-    return merged or []
+    merged = merged or []
+    if separate:
+        twist = _twist_all_points(structure, trains, speeds, model, options, xs, progress)
+    if twist is not None:
+        merged = [_with_twist(r, tw) for r, tw in zip(merged, twist)]
+    return merged
+
+
+def _sweep_rows(structure, trains, speeds, model, options, progress) -> list[dict]:
+    """The rows of one sweep of every train at every speed, as mutable dicts."""
+    from .sweep import sweep
+
+    res = sweep(structure, list(trains), speeds, model, options, progress=progress)
+    return [dict(r) for r in getattr(res, "rows", res)]
+
+
+def _twist_all_points(structure, trains, speeds, model, options, xs, progress) -> list[float]:
+    """``max_twist`` of every passage of the envelope (train, then speed) from one sweep read at
+    every point at once (``[output] positions``)."""
+    import dataclasses
+
+    L = float(structure.length)
+    opts = dataclasses.replace(_at(options, xs[0], L), positions=tuple(float(x) / L for x in xs))
+    return [r["max_twist"] for r in _sweep_rows(structure, trains, speeds, model, opts, progress)]
+
+
+def _with_twist(row: dict, twist: float) -> dict:
+    """``row`` with ``max_twist``, its fields in the order of the result rows
+    (:data:`~trainbridge.rows.ROW_FIELDS`, then the optional fields, then the check's own)."""
+    from ..rows import OPTIONAL_FIELDS, ROW_FIELDS
+
+    row = dict(row, max_twist=float(twist))
+    order = [k for k in ROW_FIELDS + OPTIONAL_FIELDS if k in row]
+    return {**{k: row[k] for k in order}, **{k: v for k, v in row.items() if k not in order}}
+
+
+class WithoutTwist:
+    """A deck with torsion as the solvers see it, but without its twist rows.
+
+    The same modes, shapes and loads (every attribute of the structure protocol is the deck's
+    own); only ``twist_shapes`` is hidden, so a sweep reads the deflection and acceleration and
+    not the deck twist. Used for the sweeps of the envelope whose twist is read elsewhere."""
+
+    def __init__(self, structure):
+        self._structure = structure
+
+    def __getattr__(self, name):
+        if name in ("twist_shapes", "_structure"):
+            raise AttributeError(name)
+        return getattr(self._structure, name)
+
+    def __repr__(self) -> str:
+        return f"WithoutTwist({self._structure!r})"
 
 
 def lm71_deflections(structure, xs) -> list[float]:

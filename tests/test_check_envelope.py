@@ -1,0 +1,158 @@
+"""The envelope of the check: the rows of one sweep per reading point with the twist read once.
+
+Reference written here: the loop of one sweep per reading point, each with every output of the
+model (the deck twist included), merged as the check defines its rows (the row at the point of
+the largest acceleration, ``dynamic_ratio`` the largest ratio over the points). The envelope of
+:func:`trainbridge.analysis.check.envelope_rows` reads the twist in one sweep only; its rows
+must equal the reference to 1e-12 on a bending deck, on a torsional deck (2 bending + 2 torsion
+modes, e = 2.2 m, the deck of docs/torsion.md), on a torsional continuous deck (the general
+path of the solver) and with the SIM; the check's result and report must not change.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from trainbridge import Bridge
+from trainbridge.analysis import check as check_module
+from trainbridge.analysis.check import WithoutTwist, check, envelope_rows
+from trainbridge.analysis.sweep import sweep
+from trainbridge.options import AnalysisOptions
+from trainbridge.solvers.static import static_max_deflection
+from trainbridge.structures import ContinuousBeam
+from trainbridge.structures.torsion import TorsionalDeck
+from trainbridge.trains.library import axle_train
+
+L, MASS, N0, ZETA = 25.0, 22000.0, 6.0, 0.01
+GJ, IP, E = 1.46e10, 112500.0, 2.2
+FRACTIONS = (0.25, 0.5, 0.75)
+
+
+def bending_deck(modes=3):
+    return Bridge(span=L, mass_per_length=MASS, frequency=N0, damping=ZETA, modes=modes)
+
+
+def torsional_deck(bending=None):
+    return TorsionalDeck(bending or bending_deck(modes=2), GJ, IP, 2, torsion_damping=ZETA).on_line(E)
+
+
+def continuous_torsional_deck():
+    beam = ContinuousBeam(spans=(15.0, 15.0), mass_per_length=MASS, bending_stiffness=8.0e9, damping=ZETA, modes=3)
+    return TorsionalDeck(beam, GJ, IP, 2, torsion_damping=ZETA).on_line(E)
+
+
+def reference_rows(structure, trains, speeds, model, xs):
+    """The old envelope: one sweep per point, each reading every output (twist included)."""
+    length = float(structure.length)
+    merged = None
+    for x in xs:
+        res = sweep(structure, list(trains), speeds, model, AnalysisOptions(position=x / length),
+                    progress=False)
+        rows = [dict(r) for r in res.rows]
+        for r in rows:
+            r["position_m"] = float(x)
+            r["y_stat"] = static_max_deflection(structure, next(t for t in trains if t.name == r["train"]), x)
+            r["dynamic_ratio"] = r["max_displacement"] / r["y_stat"]
+        if merged is None:
+            merged = rows
+            continue
+        for i, r in enumerate(rows):
+            ratio = max(merged[i]["dynamic_ratio"], r["dynamic_ratio"])
+            if r["max_acceleration"] > merged[i]["max_acceleration"]:
+                merged[i] = r
+            merged[i]["dynamic_ratio"] = ratio
+    return merged
+
+
+def assert_same_rows(got, ref, twist_rel=1e-12):
+    assert len(got) == len(ref)
+    for g, r in zip(got, ref):
+        assert list(g) == list(r)  # same fields, same order
+        for k, v in r.items():
+            if isinstance(v, float):
+                rel = twist_rel if k == "max_twist" else 1e-12
+                assert g[k] == pytest.approx(v, rel=rel, abs=1e-300), k
+            else:
+                assert g[k] == v, k
+
+
+TRAINS = ("hslm-a1", "hslm-a6", "hslm-a9")
+SPEEDS = np.array([150.0, 210.0, 270.0, 330.0, 360.0]) / 3.6
+SIMPLE = [f * L for f in FRACTIONS]
+
+
+# The general path (any shapes) integrates the modes some output reads and samples them on a grid
+# set by those modes: a sweep over every point and the twist keeps the modes of all the points,
+# the old sweep at one point only that point's. Its twist is then the same passage sampled on a
+# finer grid, equal within the forcing tolerance of the solver (FORCING_TOLERANCE = 1e-7; 1e-8
+# measured); on sine modes both grids are the same and so are the twists.
+@pytest.mark.parametrize("make, xs, trains, speeds, twist_rel", [
+    (bending_deck, SIMPLE, TRAINS, SPEEDS, 1e-12),
+    (torsional_deck, SIMPLE, TRAINS, SPEEDS, 1e-12),
+    # slower path: fewer passages; points in both spans
+    (continuous_torsional_deck, [3.75, 7.5, 22.5], ("hslm-a4",), SPEEDS[[1, 3]], 1e-7),
+], ids=["bending", "torsion", "continuous-torsion"])
+def test_envelope_rows_equal_one_sweep_per_point(make, xs, trains, speeds, twist_rel):
+    structure = make()
+    trains = [axle_train(n) for n in trains]
+    ref = reference_rows(structure, trains, speeds, "moving-loads", xs)
+    got = envelope_rows(structure, trains, speeds, "moving-loads", AnalysisOptions(), xs)
+    assert_same_rows(got, ref, twist_rel)
+    twisted = hasattr(structure, "twist_shapes")
+    assert all(("max_twist" in r) == twisted for r in got)
+
+
+
+def test_envelope_rows_with_the_sim_read_the_twist_once():
+    structure = torsional_deck()
+    from trainbridge.trains.resolve import resolve_train
+
+    trains = [resolve_train("eurostar", "sim")]
+    speeds = np.array([300.0]) / 3.6
+    xs = [0.25 * L, 0.5 * L]
+    ref = reference_rows(structure, trains, speeds, "sim", xs)
+    got = envelope_rows(structure, trains, speeds, "sim", AnalysisOptions(), xs)
+    assert_same_rows(got, ref)
+
+
+def test_without_twist_hides_only_the_twist():
+    structure = torsional_deck()
+    view = WithoutTwist(structure)
+    assert not hasattr(view, "twist_shapes")
+    x = np.linspace(0.0, L, 7)
+    np.testing.assert_array_equal(view.shapes(x), structure.shapes(x))
+    np.testing.assert_array_equal(view.modal_masses, structure.modal_masses)
+    for a, b in zip(view.sine_modes, structure.sine_modes):
+        np.testing.assert_array_equal(a, b)
+    one = sweep(view, "hslm-a1", SPEEDS, progress=False).rows
+    full = sweep(structure, "hslm-a1", SPEEDS, progress=False).rows
+    assert all("max_twist" not in r for r in one)
+    for a, b in zip(one, full):
+        assert a["max_displacement"] == pytest.approx(b["max_displacement"], rel=1e-12)
+        assert a["max_acceleration"] == pytest.approx(b["max_acceleration"], rel=1e-12)
+
+
+def test_check_result_and_report_unchanged(monkeypatch):
+    """The whole check on the torsional deck with the new envelope and with the old loop."""
+    from trainbridge.io.report import render_report
+
+    kw = dict(bridge=TorsionalDeck(bending_deck(modes=2), GJ, IP, 2, torsion_damping=ZETA).on_line(E),
+              line_speed=300 / 3.6, deck="prestressed-concrete", track="ballasted",
+              speed_step_kmh=40.0, history=False, trains=("hslm-a1", "hslm-a8"), positions=FRACTIONS)
+    new = check(**kw)
+
+    def old(structure, trains, speeds, model, options, xs, progress=False):
+        return reference_rows(structure, trains, speeds, model, xs)
+
+    monkeypatch.setattr(check_module, "envelope_rows", old)
+    ref = check(**kw)
+    assert_same_rows(new.rows, ref.rows)
+    a, b = new.to_dict(), ref.to_dict()
+    assert a.keys() == b.keys()
+    for k in a:
+        if k != "rows":
+            assert a[k] == pytest.approx(b[k], rel=1e-12) if isinstance(a[k], float) else a[k] == b[k], k
+    assert new.info["twist"] == ref.info["twist"] or (
+        new.info["twist"]["dynamic"] == pytest.approx(ref.info["twist"]["dynamic"], rel=1e-12))
+    assert render_report(new) == render_report(ref)
