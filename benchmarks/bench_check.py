@@ -15,7 +15,11 @@ Measures, in the same run:
 5. the comfort car-body acceleration on the check's structure (three modes up to 36 Hz):
    every speed with every mode (the sweep of the DIM) against the screened search of
    :func:`trainbridge.analysis.check.comfort_carbody`, same speeds, same process: time ratio
-   and the two values.
+   and the two values;
+6. ``trainbridge check --json`` on a deck with torsion (docs/torsion.md: 25 m, 2 + 2 modes raised
+   to 3 + 2 by the check, track at e = 2.2 m, three reading points), whole process. Alone:
+   ``python benchmarks/bench_check.py --torsion [OLD_SRC]``; with ``OLD_SRC`` (the ``src`` folder
+   of another version) the two run alternately, back to back, and the ratio is printed.
 """
 
 from __future__ import annotations
@@ -36,6 +40,28 @@ frequency = 4.0
 line_speed_kmh = 350.0
 deck = "prestressed-concrete"
 track = "ballasted"
+"""
+
+
+TORSION_CASE = """
+[bridge]
+span = 25.0
+mass_per_length = 22000.0
+frequency = 6.0
+modes = 2
+torsional_stiffness = 1.46e10
+polar_mass_moment = 112500.0
+torsion_modes = 2
+
+[train]
+name = "hslm-a"
+eccentricity = 2.2
+
+[check]
+line_speed_kmh = 300.0
+deck = "prestressed-concrete"
+track = "ballasted"
+positions = [0.25, 0.5, 0.75]
 """
 
 
@@ -139,5 +165,46 @@ def whole_verification():
         print(f"{label:50s} {time.perf_counter() - t:7.2f} s  {len(r.rows):5d} rows, {len(r.checks)} checks")
 
 
+def torsion_check(old_src=None, repeats=2):
+    """Part 6: whole ``trainbridge check`` processes on the torsional deck, this version and
+    ``old_src`` alternately (each warmed once for the numba caches); best of ``repeats``."""
+    import json
+    import os
+
+    here = str(Path(__file__).resolve().parents[1] / "src")
+    versions = [("this version", here)] + ([("old", str(Path(old_src).resolve()))] if old_src else [])
+    with tempfile.TemporaryDirectory() as tmp:
+        p = Path(tmp) / "torsion.toml"
+        p.write_text(TORSION_CASE)
+        cmd = [sys.executable, "-m", "trainbridge", "check", str(p), "--json"]
+
+        def run(src):
+            env = dict(os.environ, PYTHONPATH=src)
+            t = time.perf_counter()
+            out = subprocess.run(cmd, capture_output=True, check=False, env=env, text=True)
+            return time.perf_counter() - t, json.loads(out.stdout)
+
+        for _, src in versions:
+            run(src)  # warm-up
+        times = {name: [] for name, _ in versions}
+        results = {}
+        for _ in range(repeats):
+            for name, src in versions:
+                t, res = run(src)
+                times[name].append(t)
+                results[name] = res
+    for name, ts in times.items():
+        r = results[name]
+        print(f"torsional deck check, {name}: {', '.join(f'{t:.1f}' for t in ts)} s "
+              f"(max acceleration {r['max_acceleration']:.9g} m/s2, {len(r.get('rows', []))} rows)")
+    if old_src:
+        new, old = min(times["this version"]), min(times["old"])
+        same = results["this version"]["checks"] == results["old"]["checks"]
+        print(f"ratio old / this version (best of {repeats}): {old / new:.2f}; checks identical: {same}")
+
+
 if __name__ == "__main__":
+    if len(sys.argv) > 1 and sys.argv[1] == "--torsion":
+        torsion_check(sys.argv[2] if len(sys.argv) > 2 else None)
+        sys.exit(0)
     sys.exit(main())

@@ -49,7 +49,7 @@ def _sample(speeds, n_speeds):
 
 
 def estimate(bridge, trains, speeds, model="moving-loads", options=None, *, history=False,
-             n_speeds=None, speeds_field="speeds") -> Cost:
+             n_speeds=None, speeds_field="speeds", second=None) -> Cost:
     """Estimated cost of every train of ``trains`` at every speed.
 
     Parameters
@@ -68,6 +68,9 @@ def estimate(bridge, trains, speeds, model="moving-loads", options=None, *, hist
         How many speeds ``speeds`` stands for (default: its length).
     speeds_field : str
         Field named when the number of speeds drives the cost (``speeds.step``, ``--speed-step``).
+    second : SecondTrain, optional
+        ``[train.second]``: every train of ``trains`` with this one on the other track at once
+        (:func:`trainbridge.analysis.two_tracks.cost`: both trains over their common window).
 
     Returns
     -------
@@ -77,6 +80,11 @@ def estimate(bridge, trains, speeds, model="moving-loads", options=None, *, hist
     fn = m.load_cost()
     v, factor = _sample(speeds, n_speeds)
     total = Cost()
+    if second is not None:
+        from .two_tracks import cost as two_track_cost
+
+        def fn(b, tr, s, o, h):  # both trains on the deck (histories of maxima only)
+            return two_track_cost(b, tr, second, s, o)
     if fn is None:  # a model without an estimator: count its rows only
         return Cost(kept=ROW_BYTES * factor * v.size * len(trains), passages=factor * v.size * len(trains))
     for tr in trains:
@@ -125,8 +133,9 @@ def _passages(cost: Cost) -> str:
 
 
 def check_limits(bridge, trains, speeds, model="moving-loads", options=None, *, history=False,
-                 n_speeds=None, speeds_field="speeds", max_work=None, max_memory=None) -> Cost:
+                 n_speeds=None, speeds_field="speeds", max_work=None, max_memory=None,
+                 second=None) -> Cost:
     """:func:`estimate` then :func:`require`: the estimate, or InputError beyond the limits."""
     cost = estimate(bridge, trains, speeds, model, options, history=history, n_speeds=n_speeds,
-                    speeds_field=speeds_field)
+                    speeds_field=speeds_field, second=second)
     return require(cost, max_work=max_work, max_memory=max_memory)

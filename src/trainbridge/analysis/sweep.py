@@ -158,7 +158,7 @@ def run_case(case, progress=False, *, max_work=None, max_memory=None) -> SweepRe
     if getattr(case, "second", None) is not None:
         from .two_tracks import run_two_tracks
 
-        return run_two_tracks(case, progress=progress)
+        return run_two_tracks(case, progress=progress, max_work=max_work, max_memory=max_memory)
     return sweep(case.bridge, case.trains, case.speeds, case.model, case.options, progress=progress,
                  max_work=max_work, max_memory=max_memory)
 

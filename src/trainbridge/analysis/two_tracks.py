@@ -421,13 +421,85 @@ def sweep_rows(structure, first, second: SecondTrain, speeds, options=None, prog
     return rows
 
 
-def run_two_tracks(case, progress=False):
+# -- cost before the run ------------------------------------------------------------------------
+
+def cost(structure, first, second: SecondTrain | None, speeds, options=None,
+         samples_per_period: int = SAMPLES_PER_PERIOD):
+    """Estimated cost (:class:`~trainbridge.solvers.cost.Cost`) of :func:`sweep_rows`: ``first``
+    with ``second`` on the other track at every speed [m/s] of the first train.
+
+    Mirrors :func:`history` and :func:`maxima`: per passage the common grid of ``n`` samples over
+    the window of both trains (``samples_per_period`` per period of the fastest component of
+    either: ``steps`` is the solver's own count); each train's modes propagated one at a time
+    over ``n`` steps, each cut into the sub-steps of the travelling-loads recurrence (forcing
+    bound and 6 samples per period of the highest mode: an upper bound for every mode), every
+    axle of the train at every sub-step: work ``M x sub-steps x axles`` per train, as the history
+    of travelling loads counts it; the output and twist rows read at every sample count 1/50 per
+    row and mode (measured about 10 ns against 0.5 us per mode, axle and step). Measured on a
+    25 m deck, 4 and 7 modes, HSLM-A1 + HSLM-A4: 5e6 to 7e6 of this work per second on a loaded
+    core, so the estimate errs on the side of refusing. Memory: the modal histories of both
+    trains and their sum (``6 n M`` floats), the outputs and one block of twist samples.
+    ``second`` None: the first train alone on the same grid rules.
+    """
+    from ..options import AnalysisOptions
+    from ..solvers.cost import ROW_BYTES, Cost, _drivers, _frequency_field
+    from ..solvers.moving_loads import SAMPLES_PER_PERIOD as SWEEP_SPP
+    from ..solvers.moving_loads import shape_table
+    from ..structures.torsion import twist_matrix
+
+    opts = options or AnalysisOptions()
+    v = np.atleast_1d(np.asarray(speeds, float))
+    M = int(structure.modes)
+    L = float(structure.length)
+    tail = 2.0 / float(structure.first_frequency)
+    n_out = len(opts.positions) if opts.positions is not None else 1
+    n_tw = int(twist_matrix(structure).shape[0])
+
+    def line_data(line):
+        """(highest natural frequency [Hz], forced frequency per m/s [1/m], step length [m])"""
+        table = shape_table(line)
+        groups = _sine_groups(line)
+        per_speed = (max(float(g[2].max()) for g in groups) / (2.0 * groups[0][1]) if groups
+                     else table.wavenumber / (2.0 * math.pi))
+        return float(np.max(line.frequencies)), per_speed, table.step_length
+
+    steps = work = transient = 0.0
+    top = (0.0, 0.0, 0.0)  # (samples, rate, window) of the largest passage
+    data = None  # per train: its line's data (the same line at every speed)
+    for s in v:
+        runs = _runs(structure, first, second, float(s))
+        data = data or [line_data(r.line) for r in runs]
+        ends = [r.entry + (float(np.max(r.train.positions)) + L) / r.speed for r in runs]
+        t_end = max(ends) + tail
+        f_hi = max(max(f, c * r.speed) for (f, c, _), r in zip(data, runs))
+        n = max(2, int(math.ceil(t_end * f_hi * int(samples_per_period))))
+        for (f, _, h_vl), r in zip(data, runs):
+            fine = max(8, int(math.ceil(t_end / min(h_vl / r.speed, 1.0 / (SWEEP_SPP * f)))))
+            axles = int(np.asarray(r.train.positions).size) + 1  # + the zero-load axle of the window
+            work += M * n * max(1, -(-fine // n)) * axles
+        work += n * M * (2 * n_out + n_tw) / 50.0
+        steps += n
+        transient = max(transient, 8.0 * n * (6 * M + 2 * n_out + 1) + 8.0 * _CHUNK * n_tw)
+        if n > top[0]:
+            top = (n, f_hi * int(samples_per_period), t_end)
+    c = Cost(steps, work, ROW_BYTES * v.size, transient, float(v.size), M)
+    return _drivers(c, rate=top[1], rate_field=_frequency_field(structure), duration=top[2],
+                    train=first, speeds=v, dofs=M, dofs_field="bridge.modes")
+
+
+def run_two_tracks(case, progress=False, *, max_work=None, max_memory=None):
     """``trainbridge run`` of a case with ``[train.second]``: every train of ``[train]`` with the
-    second train at every speed (travelling loads only). Returns a SweepResult."""
+    second train at every speed (travelling loads only). Returns a SweepResult.
+
+    The cost of both trains is estimated before anything runs (:func:`cost`); ``max_work``,
+    ``max_memory`` raise its limits (:func:`trainbridge.analysis.cost.require`)."""
+    from .cost import check_limits
     from .progress import make_progress
     from .sweep_result import SweepResult
 
     second = case.second
+    check_limits(case.bridge, case.trains, case.speeds, case.model, case.options,
+                 max_work=max_work, max_memory=max_memory, second=second)
     total = len(case.trains) * case.speeds.size
     bar = make_progress(progress, total, case.model)
     rows = []
