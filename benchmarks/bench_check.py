@@ -170,6 +170,7 @@ def torsion_check(old_src=None, repeats=2):
     ``old_src`` alternately (each warmed once for the numba caches); best of ``repeats``."""
     import json
     import os
+    import resource
 
     here = str(Path(__file__).resolve().parents[1] / "src")
     versions = [("this version", here)] + ([("old", str(Path(old_src).resolve()))] if old_src else [])
@@ -179,10 +180,15 @@ def torsion_check(old_src=None, repeats=2):
         cmd = [sys.executable, "-m", "trainbridge", "check", str(p), "--json"]
 
         def run(src):
+            """Wall time [s], CPU time of the process [s] (user + system, every thread), result."""
             env = dict(os.environ, PYTHONPATH=src)
+            c0 = resource.getrusage(resource.RUSAGE_CHILDREN)
             t = time.perf_counter()
             out = subprocess.run(cmd, capture_output=True, check=False, env=env, text=True)
-            return time.perf_counter() - t, json.loads(out.stdout)
+            wall = time.perf_counter() - t
+            c1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpu = (c1.ru_utime - c0.ru_utime) + (c1.ru_stime - c0.ru_stime)
+            return (wall, cpu), json.loads(out.stdout)
 
         for _, src in versions:
             run(src)  # warm-up
@@ -195,16 +201,19 @@ def torsion_check(old_src=None, repeats=2):
                 results[name] = res
     for name, ts in times.items():
         r = results[name]
-        print(f"torsional deck check, {name}: {', '.join(f'{t:.1f}' for t in ts)} s "
-              f"(max acceleration {r['max_acceleration']:.9g} m/s2, {len(r.get('rows', []))} rows)")
+        print(f"torsional deck check, {name}: wall {', '.join(f'{w:.1f}' for w, _ in ts)} s, CPU "
+              f"{', '.join(f'{c:.1f}' for _, c in ts)} s (max acceleration {r['max_acceleration']:.9g} m/s2)")
     if old_src:
-        new, old = min(times["this version"]), min(times["old"])
-        same = results["this version"]["checks"] == results["old"]["checks"]
-        print(f"ratio old / this version (best of {repeats}): {old / new:.2f}; checks identical: {same}")
+        same = results["this version"] == results["old"]
+        for k, label in ((0, "wall"), (1, "CPU")):
+            new = min(t[k] for t in times["this version"])
+            old = min(t[k] for t in times["old"])
+            print(f"ratio old / this version, {label} time, best of {repeats}: {old / new:.2f}")
+        print(f"whole JSON result identical: {same}")
 
 
 if __name__ == "__main__":
     if len(sys.argv) > 1 and sys.argv[1] == "--torsion":
-        torsion_check(sys.argv[2] if len(sys.argv) > 2 else None)
+        torsion_check(sys.argv[2] if len(sys.argv) > 2 else None, repeats=3)
         sys.exit(0)
     sys.exit(main())

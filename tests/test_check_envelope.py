@@ -34,11 +34,13 @@ def bending_deck(modes=3):
 
 
 def torsional_deck(bending=None):
-    return TorsionalDeck(bending or bending_deck(modes=2), GJ, IP, 2, torsion_damping=ZETA).on_line(E)
+    bending = bending or bending_deck(modes=2)
+    return TorsionalDeck(bending, GJ, IP, 2, torsion_damping=ZETA).on_line(E)
 
 
 def continuous_torsional_deck():
-    beam = ContinuousBeam(spans=(15.0, 15.0), mass_per_length=MASS, bending_stiffness=8.0e9, damping=ZETA, modes=3)
+    beam = ContinuousBeam(spans=(15.0, 15.0), mass_per_length=MASS, bending_stiffness=8.0e9,
+                          damping=ZETA, modes=3)
     return TorsionalDeck(beam, GJ, IP, 2, torsion_damping=ZETA).on_line(E)
 
 
@@ -52,7 +54,8 @@ def reference_rows(structure, trains, speeds, model, xs):
         rows = [dict(r) for r in res.rows]
         for r in rows:
             r["position_m"] = float(x)
-            r["y_stat"] = static_max_deflection(structure, next(t for t in trains if t.name == r["train"]), x)
+            train = next(t for t in trains if t.name == r["train"])
+            r["y_stat"] = static_max_deflection(structure, train, x)
             r["dynamic_ratio"] = r["max_displacement"] / r["y_stat"]
         if merged is None:
             merged = rows
@@ -137,9 +140,9 @@ def test_check_result_and_report_unchanged(monkeypatch):
     """The whole check on the torsional deck with the new envelope and with the old loop."""
     from trainbridge.io.report import render_report
 
-    kw = dict(bridge=TorsionalDeck(bending_deck(modes=2), GJ, IP, 2, torsion_damping=ZETA).on_line(E),
-              line_speed=300 / 3.6, deck="prestressed-concrete", track="ballasted",
-              speed_step_kmh=40.0, history=False, trains=("hslm-a1", "hslm-a8"), positions=FRACTIONS)
+    kw = dict(bridge=torsional_deck(), line_speed=300 / 3.6, deck="prestressed-concrete",
+              track="ballasted", speed_step_kmh=40.0, history=False, trains=("hslm-a1", "hslm-a8"),
+              positions=FRACTIONS)
     new = check(**kw)
 
     def old(structure, trains, speeds, model, options, xs, progress=False):
@@ -151,8 +154,12 @@ def test_check_result_and_report_unchanged(monkeypatch):
     a, b = new.to_dict(), ref.to_dict()
     assert a.keys() == b.keys()
     for k in a:
-        if k != "rows":
-            assert a[k] == pytest.approx(b[k], rel=1e-12) if isinstance(a[k], float) else a[k] == b[k], k
+        if k == "rows":
+            continue
+        if isinstance(a[k], float):
+            assert a[k] == pytest.approx(b[k], rel=1e-12), k
+        else:
+            assert a[k] == b[k], k
     assert new.info["twist"] == ref.info["twist"] or (
         new.info["twist"]["dynamic"] == pytest.approx(ref.info["twist"]["dynamic"], rel=1e-12))
     assert render_report(new) == render_report(ref)

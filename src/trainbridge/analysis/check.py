@@ -658,7 +658,10 @@ def envelope_rows(structure, trains, speeds, model, options, xs, progress=False)
     with travelling loads one more sweep over all the points at once (the twist on the grid of
     the finest of the points' sweeps), the sweeps per point on :class:`WithoutTwist`; with the
     other models the sweep at the first point (a passage does not depend on where it is read).
-    The rows are those of one sweep per point with the twist in each (tested to 1e-12).
+    The rows equal those of one sweep per point with the twist in each (the envelope before):
+    to 1e-12 (tested); on shapes other than sines the twist to the solver's forcing tolerance
+    (1e-8 measured: the sweep over all points keeps the modes of all of them, whose grid is
+    finer than that of a point that does not read some of them).
     """
     from ..solvers.static import static_max_deflection
 

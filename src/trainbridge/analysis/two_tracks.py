@@ -475,7 +475,7 @@ def cost(structure, first, second: SecondTrain | None, speeds, options=None,
         n = max(2, int(math.ceil(t_end * f_hi * int(samples_per_period))))
         for (f, _, h_vl), r in zip(data, runs):
             fine = max(8, int(math.ceil(t_end / min(h_vl / r.speed, 1.0 / (SWEEP_SPP * f)))))
-            axles = int(np.asarray(r.train.positions).size) + 1  # + the zero-load axle of the window
+            axles = int(np.asarray(r.train.positions).size) + 1  # + the window's zero-load axle
             work += M * n * max(1, -(-fine // n)) * axles
         work += n * M * (2 * n_out + n_tw) / 50.0
         steps += n

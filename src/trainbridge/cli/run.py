@@ -262,8 +262,8 @@ def _check_cost(case, chosen, lim):
     from ..analysis.cost import estimate, require
 
     field = "speeds.step" if "step" in case.raw.get("speeds", {}) else "speeds.values"
-    cost = estimate(case.bridge, case.trains, case.speeds, case.model, case.options, speeds_field=field,
-                    second=getattr(case, "second", None))
+    cost = estimate(case.bridge, case.trains, case.speeds, case.model, case.options,
+                    speeds_field=field, second=getattr(case, "second", None))
     if chosen is not None:
         train, kmh = chosen
         cost = cost + estimate(case.bridge, [train], [kmh / 3.6], case.model, case.options,
