@@ -15,22 +15,29 @@ entry ``v`` jumps by ``+c_i P_k``; at its exit (``sin(i pi) = 0``) by
 Outputs: rows ``R[r] @ q`` of an output matrix (output points, then twist rows), each with its
 own candidates; the result holds the maxima over the points, the twist and the points' indices.
 
-Maxima: the output is sampled on the grid and at every event. In every
-interval the cubic Hermite interpolant of the exact values and derivatives
-(velocity for ``w``, jerk for ``w''``) points at the interior extrema; each
-candidate that may matter is then located on the **exact** solution by Newton
-iterations on its derivative (the exact state at any instant of the interval
-is known), so a located peak carries no interpolation error. Every value
-taken is a value of the exact solution: the maxima are never above the
-exact ones and below them only by a missed extremum. Candidates whose interval cannot reach
-the margin (``max(|y0|, |y1|) + 4/27 h (|m0| + |m1|)``, the bound of the Hermite basis) are not
-searched; a store that pruning cannot halve (a steady response) is located at once.
+Maxima, in two passes. **Pass 1** advances the exact solution over a grid and every event
+(axle entry or exit) and keeps the state at the start of every interval. The end of every
+interval is an exact sample of every output point (maxima of ``w`` and ``w''``), and every
+interval gets a rigorous bound of ``|w|`` and ``|w''|`` over the output rows and of the twist:
+the cubic Hermite basis bound of the sampled signal (``max(|y0|, |y1|) + 4/27 h (|m0| + |m1|)``,
+slopes: velocity for ``w``, jerk for ``w''``), plus its interpolation error
+``h^4/384 max|y^(4)|``, plus the amplitude of every mode left out of the samples. Between events
+a mode is a damped free vibration ``Re(C exp(lambda t))``, ``|lambda| = omega``, plus a harmonic
+``Re(D exp(i Omega t))``, so ``|q^(k)| <= omega^k |C| + Omega^k |D|`` over the whole interval
+(:func:`_amplitudes`). The twist rows get one common bound, the triangle inequality over the
+modes with each mode's largest coefficient.
 
-Sine modes, many of them: the grid follows the low modes (:data:`_LOW`); over each coarse
-interval a bound of every row (the low modes' Hermite bound and interpolation error plus each
-high mode's amplitude, :func:`_coarse_reaches`) decides whether the interval can hold a value
-within the margin of the maxima; only those intervals are rolled back and sampled on the fine
-grid of the highest mode, with the candidates above. The coarse samples are exact values too.
+**Pass 2** takes the intervals in decreasing order of their bounds. An interval whose bound is
+below the largest exact value found so far cannot hold the maximum and is skipped; the others are
+sampled at the step of the highest mode (:func:`_refine`), and in every sub-interval whose own
+bound can reach the maximum the interior extrema of the Hermite interpolant are located on the
+**exact** solution by Newton iterations on its derivative (:func:`_locate`). Every value taken is
+a value of the exact solution: the maxima are never above the exact ones, and a maximum is missed
+only if Newton started at the Hermite extremum does not reach it.
+
+The grid: with sine modes the frequencies grow as ``i^2``. The grid follows the low modes
+(:data:`_LOW`) when the highest mode would need :data:`_SPLIT` times more points; the others
+then enter pass 1 by their amplitudes only.
 
 Speed: the hot loops touch arrays only by indexing and call scalar helpers. An array handed to
 a compiled helper costs two atomic reference-count operations per call; in the first version
@@ -44,15 +51,14 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ._extrema_kernels import _MARGIN, _NEWTON, _SETTLED, _STORE, _hermite2, _prune
+from ._extrema_kernels import _NEWTON, _SETTLED, _hermite2
 
 _DETUNE = 1e-8
 _LOW = 2.0
 """Sine modes: modes up to this times the lowest frequency set the sampling grid; the others are
 bounded by their amplitudes and sampled finely only where they may reach the maxima."""
-_SPLIT = 12
-"""The split applies when the fine grid has at least this many points per coarse one (measured:
-at 3 modes, 9 per coarse point, the bound refined too often to pay: 0.38 against 0.31 ms)."""
+_SPLIT = 2
+"""The split applies when the fine grid has at least this many points per coarse one."""
 
 
 @njit(cache=True, inline="always")
@@ -85,16 +91,11 @@ def _derivs(q, qd, u, v, w, z, W):
 
 
 @njit(cache=True)
-def _sine_locate(S, k, w, z, wd, W, al, be, R, mx, arg):
-    """Newton on the exact derivative for stored candidate ``k`` (row ``S[k]``: tau in
-    ``[-h, 0]`` before the stored END state, h, estimate, kind, row, then q, qd, u, v per mode;
-    the exact transition holds backward too). Every value taken updates ``mx``/``arg``."""
+def _locate(X0, h, tau, row, kind, w, z, wd, W, al, be, R, mx, arg):
+    """Newton on the exact derivative of row ``row`` from ``tau`` in ``[0, h]`` after the state
+    ``X0`` (M, 4); kind 0 (w) and 2 (twist): value and velocity; kind 1: w'' and w'''. Every value
+    taken updates ``mx``/``arg``."""
     M = w.size
-    tau = S[k, 0]
-    h = S[k, 1]
-    kind = int(S[k, 3])
-    row = int(S[k, 4])
-    j = 0 if kind != 1 else 2  # kind 0 (w), 2 (twist): value and velocity; kind 1: w'' and w'''
     for _ in range(_NEWTON + 1):
         y0 = 0.0
         y1 = 0.0
@@ -102,12 +103,8 @@ def _sine_locate(S, k, w, z, wd, W, al, be, R, mx, arg):
         y3 = 0.0
         y4 = 0.0
         for i in range(M):
-            b = 5 + 4 * i
-            if tau != 0.0:
-                qq, qv, nu, nw = _prop(S[k, b], S[k, b + 1], S[k, b + 2], S[k, b + 3], w[i], z[i],
-                                       wd[i], W[i], al[i], be[i], tau)
-            else:
-                qq, qv, nu, nw = S[k, b], S[k, b + 1], S[k, b + 2], S[k, b + 3]
+            qq, qv, nu, nw = _prop(X0[i, 0], X0[i, 1], X0[i, 2], X0[i, 3], w[i], z[i], wd[i], W[i],
+                                   al[i], be[i], tau)
             qa, qj, qs = _derivs(qq, qv, nu, nw, w[i], z[i], W[i])
             c = R[row, i]
             y0 += c * qq
@@ -115,7 +112,7 @@ def _sine_locate(S, k, w, z, wd, W, al, be, R, mx, arg):
             y2 += c * qa
             y3 += c * qj
             y4 += c * qs
-        if j == 0:
+        if kind != 1:
             y, yd, ydd = y0, y1, y2
         else:
             y, yd, ydd = y2, y3, y4
@@ -125,15 +122,7 @@ def _sine_locate(S, k, w, z, wd, W, al, be, R, mx, arg):
                 arg[kind] = row
         if ydd == 0.0 or yd * yd <= _SETTLED * abs(y * ydd):
             return
-        tau = min(max(tau - yd / ydd, -h), 0.0)
-
-
-@njit(cache=True)
-def _flush(S, n, w, z, wd, W, al, be, R, mx, arg):
-    """Locate the ``n`` stored candidates on the exact solution; returns 0."""
-    for k in range(n):
-        _sine_locate(S, k, w, z, wd, W, al, be, R, mx, arg)
-    return 0
+        tau = min(max(tau - yd / ydd, 0.0), h)
 
 
 @njit(cache=True)
@@ -141,7 +130,13 @@ def _transitions(w, z, wd, W, dt):
     """Per mode the free transition over ``dt`` and the rotation of ``(u, v)``: ``(M, 6)``."""
     M = w.size
     E = np.empty((M, 6))
-    for i in range(M):
+    _fill_transitions(w, z, wd, W, dt, E)
+    return E
+
+
+@njit(cache=True)
+def _fill_transitions(w, z, wd, W, dt, E):
+    for i in range(w.size):
         e = math.exp(-z[i] * w[i] * dt)
         c = math.cos(wd[i] * dt)
         s = math.sin(wd[i] * dt)
@@ -152,96 +147,18 @@ def _transitions(w, z, wd, W, dt):
         E[i, 3] = e * (c - r * s)
         E[i, 4] = math.cos(W[i] * dt)
         E[i, 5] = math.sin(W[i] * dt)
-    return E
 
 
-@njit(cache=True)
-def _rows_now(X, D, R, ob):
-    """Per row the value, velocity, acceleration and jerk of ``R[r] @ q`` from ``X`` and ``D``."""
-    for r in range(R.shape[0]):
-        a0 = 0.0
-        a1 = 0.0
-        a2 = 0.0
-        a3 = 0.0
-        for i in range(X.shape[0]):
-            c = R[r, i]
-            a0 += c * X[i, 0]
-            a1 += c * X[i, 1]
-            a2 += c * D[i, 0]
-            a3 += c * D[i, 1]
-        ob[r, 0] = a0
-        ob[r, 1] = a1
-        ob[r, 2] = a2
-        ob[r, 3] = a3
-
-
-@njit(cache=True)
-def _coarse_reaches(X0, X, D, R, n_out, low, w, z, wd, W, al, be, h, amp, mx, hm, arg):
-    """Whether some row may reach ``(1 - _MARGIN)`` of its kind's estimate inside a coarse interval.
-
-    Bound per row: the cubic Hermite bound of the low modes' signal, plus its interpolation error
-    ``h^4/384 max|y^(4)|``, plus the high modes' amplitudes. Between events a mode moves as a
-    damped free vibration ``Re(C exp(lambda t))``, ``|lambda| = omega``, plus a harmonic
-    ``Re(D exp(i Omega t))``: ``|q^(k)| <= omega^k |C| + Omega^k |D|`` over the whole interval,
-    ``|C|`` and ``|D|`` from the start state. The end samples (exact values) update the maxima
-    and the estimates."""
-    M = w.size
-    e4 = h ** 4 / 384.0
-    for i in range(M):
-        q, qd, u, v = X0[i, 0], X0[i, 1], X0[i, 2], X0[i, 3]
-        hq = q - (al[i] * u + be[i] * v)
-        hv = qd - W[i] * (al[i] * v - be[i] * u)
-        C = math.sqrt(hq * hq + ((hv + z[i] * w[i] * hq) / wd[i]) ** 2)
-        Dm = math.sqrt(al[i] * al[i] + be[i] * be[i]) * math.sqrt(u * u + v * v)
-        w2 = w[i] * w[i]
-        W2 = W[i] * W[i]
-        if low[i]:
-            amp[i, 0] = e4 * (w2 * w2 * C + W2 * W2 * Dm)
-            amp[i, 1] = e4 * (w2 * w2 * w2 * C + W2 * W2 * W2 * Dm)
-        else:
-            amp[i, 0] = C + Dm
-            amp[i, 1] = w2 * C + W2 * Dm
-    reach = False
-    for r in range(R.shape[0]):
-        for kk in range(2 if r < n_out else 1):
-            kind = kk if r < n_out else 2
-            y0 = 0.0
-            m0 = 0.0
-            y1 = 0.0
-            m1 = 0.0
-            ye = 0.0
-            extra = 0.0
-            for i in range(M):
-                c = R[r, i]
-                if kk == 0:
-                    ye += c * X[i, 0]
-                else:
-                    ye += c * D[i, 0]
-                if low[i]:
-                    if kk == 0:
-                        y0 += c * X0[i, 0]
-                        m0 += c * X0[i, 1]
-                        y1 += c * X[i, 0]
-                        m1 += c * X[i, 1]
-                    else:
-                        zw = 2.0 * z[i] * w[i]
-                        qa = X0[i, 2] - zw * X0[i, 1] - w[i] * w[i] * X0[i, 0]
-                        y0 += c * qa
-                        m0 += c * (W[i] * X0[i, 3] - zw * qa - w[i] * w[i] * X0[i, 1])
-                        y1 += c * D[i, 0]
-                        m1 += c * D[i, 1]
-                extra += abs(c) * amp[i, kk]
-            ye = abs(ye)  # the end sample, an exact value
-            if ye > mx[kind]:
-                mx[kind] = ye
-                if kind < 2:
-                    arg[kind] = r
-            if ye > hm[kind]:
-                hm[kind] = ye
-            bound = max(abs(y0), abs(y1)) + (4.0 / 27.0) * h * (abs(m0) + abs(m1)) + extra
-            if bound >= (1.0 - _MARGIN) * hm[kind]:
-                reach = True
-    return reach
+@njit(cache=True, inline="always")
+def _amplitudes(q, qd, u, v, w, z, wd, W, al, be):
+    """``(|C|, |D|)``: amplitude of the damped free vibration and of the harmonic of one mode over
+    an interval without events, from its state at the start (scalars). ``|q^(k)| <= omega^k |C|
+    + Omega^k |D|`` over the whole interval (``|lambda| = omega``; the free part only decays)."""
+    hq = q - (al * u + be * v)
+    hv = qd - W * (al * v - be * u)
+    C = math.sqrt(hq * hq + ((hv + z * w * hq) / wd) ** 2)
+    Dm = math.sqrt(al * al + be * be) * math.sqrt(u * u + v * v)
+    return C, Dm
 
 
 @njit(cache=True)
@@ -250,6 +167,117 @@ def sine_steps(speed, positions, span, nums, omegas, tail, spp):
     t_end = (positions[positions.size - 1] + span) / speed + tail
     fmax = max(omegas.max() / (2 * math.pi), nums.max() * speed / (2 * span))
     return max(int(math.ceil(t_end * spp * fmax)), 8)
+
+
+@njit(cache=True)
+def _refine(X0, hf, ns, r0, r1, n_out, need, w, z, wd, W, al, be, R, Et, Xs, Xe, Dd, amp, prow, erow,
+            mx, arg):
+    """Sample an interval without events from its start state ``X0`` at ``ns`` steps ``hf``
+    (transitions ``Et``) for rows ``r0 .. r1 - 1`` and the kinds flagged in ``need``; in every
+    sub-interval whose bound can reach the maximum of its kind, the Hermite extrema are located
+    on the exact solution (:func:`_locate`). Bound of a row over a sub-interval: its cubic Hermite
+    basis bound plus the interpolation error ``hf^4/384 max|y^(4)|``, per mode
+    ``omega^4 |C| + Omega^4 |D|`` (:func:`_amplitudes`; ``^6`` for the acceleration)."""
+    M = w.size
+    e4 = hf ** 4 / 384.0
+    for i in range(M):
+        q, qd, u, v = X0[i, 0], X0[i, 1], X0[i, 2], X0[i, 3]
+        C, Dm = _amplitudes(q, qd, u, v, w[i], z[i], wd[i], W[i], al[i], be[i])
+        w4 = w[i] ** 4
+        W4 = W[i] ** 4
+        amp[i, 0] = e4 * (w4 * C + W4 * Dm)
+        amp[i, 1] = e4 * (w4 * w[i] * w[i] * C + W4 * W[i] * W[i] * Dm)
+        for k in range(4):
+            Xe[i, k] = X0[i, k]
+        qa, qj, _ = _derivs(q, qd, u, v, w[i], z[i], W[i])
+        Dd[i, 0] = qa
+        Dd[i, 1] = qj
+    for r in range(r0, r1):
+        a0 = 0.0
+        a1 = 0.0
+        a2 = 0.0
+        a3 = 0.0
+        x0 = 0.0
+        x1 = 0.0
+        for i in range(M):
+            c = R[r, i]
+            a0 += c * Xe[i, 0]
+            a1 += c * Xe[i, 1]
+            a2 += c * Dd[i, 0]
+            a3 += c * Dd[i, 1]
+            x0 += abs(c) * amp[i, 0]
+            x1 += abs(c) * amp[i, 1]
+        prow[r, 0] = a0
+        prow[r, 1] = a1
+        prow[r, 2] = a2
+        prow[r, 3] = a3
+        erow[r, 0] = x0
+        erow[r, 1] = x1
+        for kk in range(2 if r < n_out else 1):  # the start is an exact value too
+            kind = kk if r < n_out else 2
+            y = abs(prow[r, 2 * kk])
+            if need[kind] and y > mx[kind]:
+                mx[kind] = y
+                if kind < 2:
+                    arg[kind] = r
+    for s in range(ns):
+        for i in range(M):
+            q, qd, u, v = Xe[i, 0], Xe[i, 1], Xe[i, 2], Xe[i, 3]
+            Xs[i, 0] = q
+            Xs[i, 1] = qd
+            Xs[i, 2] = u
+            Xs[i, 3] = v
+            hq = q - (al[i] * u + be[i] * v)
+            hv = qd - W[i] * (al[i] * v - be[i] * u)
+            nq = Et[i, 0] * hq + Et[i, 1] * hv
+            nv = Et[i, 2] * hq + Et[i, 3] * hv
+            nu = u * Et[i, 4] + v * Et[i, 5]
+            nw = v * Et[i, 4] - u * Et[i, 5]
+            Xe[i, 0] = nq + al[i] * nu + be[i] * nw
+            Xe[i, 1] = nv + W[i] * (al[i] * nw - be[i] * nu)
+            Xe[i, 2] = nu
+            Xe[i, 3] = nw
+            qa, qj, _ = _derivs(Xe[i, 0], Xe[i, 1], nu, nw, w[i], z[i], W[i])
+            Dd[i, 0] = qa
+            Dd[i, 1] = qj
+        for r in range(r0, r1):
+            a0 = 0.0
+            a1 = 0.0
+            a2 = 0.0
+            a3 = 0.0
+            for i in range(M):
+                c = R[r, i]
+                a0 += c * Xe[i, 0]
+                a1 += c * Xe[i, 1]
+                a2 += c * Dd[i, 0]
+                a3 += c * Dd[i, 1]
+            for kk in range(2 if r < n_out else 1):
+                kind = kk if r < n_out else 2
+                if not need[kind]:
+                    continue
+                j = 2 * kk
+                y0 = prow[r, j]
+                m0 = prow[r, j + 1]
+                y1 = a0 if kk == 0 else a2
+                m1 = a1 if kk == 0 else a3
+                err = erow[r, kk]
+                if abs(y1) > mx[kind]:
+                    mx[kind] = abs(y1)
+                    if kind < 2:
+                        arg[kind] = r
+                bound = max(abs(y0), abs(y1)) + (4.0 / 27.0) * hf * (abs(m0) + abs(m1)) + err
+                if bound < mx[kind]:
+                    continue
+                nroot, tau1, val1, tau2, val2 = _hermite2(hf, y0, m0, y1, m1)
+                for c2 in range(nroot):
+                    tau = tau1 if c2 == 0 else tau2
+                    val = val1 if c2 == 0 else val2
+                    if val + err >= mx[kind]:
+                        _locate(Xs, hf, tau, r, kind, w, z, wd, W, al, be, R, mx, arg)
+            prow[r, 0] = a0
+            prow[r, 1] = a1
+            prow[r, 2] = a2
+            prow[r, 3] = a3
 
 
 @njit(cache=True)
@@ -262,8 +290,7 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
     ``inv_mass_i P sin(n_i pi x / L)``). ``R`` (rows, M): rows ``0 .. n_out - 1`` are output points
     (deflection ``R[r] @ q``, acceleration ``R[r] @ q''``), the others twist rows (``R[r] @ q``).
     ``res``: max |w|, max |w''| over the output rows, max |twist| (0 without twist rows), and the
-    rows where the first two occur. Sampled ``spp`` times per period of the fastest component and
-    at every axle entry/exit; extrema between samples located on the exact solution.
+    rows where the first two occur. Module docstring: the grid, the bounds and the two passes.
     """
     M = omegas.size
     nr = R.shape[0]
@@ -286,12 +313,13 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
         al[i] = (w[i] ** 2 - W[i] ** 2) / den
         be[i] = -2.0 * z[i] * w[i] * W[i] / den
         sgn[i] = 1.0 if int(nums[i]) % 2 == 1 else -1.0
+    t_in = np.empty(n_ax)
+    for k in range(n_ax):
+        t_in[k] = positions[k] / speed
     t_cross = span / speed
     t_end = (positions[n_ax - 1] + span) / speed + tail
     fmax = max(w.max() / (2 * math.pi), nums.max() * speed / (2 * span))
     n_fine = max(int(math.ceil(t_end * spp * fmax)), 8)
-    # split: the grid follows the low modes; an interval is refined to the fine grid only where
-    # the low modes' bound plus the high modes' amplitudes can reach the maxima
     low = np.empty(M, dtype=np.bool_)
     wmin = w.min()
     flow = 0.0
@@ -303,51 +331,42 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
     split = n_fine >= _SPLIT * n_steps
     if not split:
         n_steps = n_fine
+        for i in range(M):
+            low[i] = True
     dt = t_end / n_steps
-    nsub = max(1, int(math.ceil(n_fine / n_steps - 1e-9)))
+    nsub = max(1, int(math.ceil(n_fine / n_steps - 1e-9))) if split else 1
+    hsub = dt / nsub
     E = _transitions(w, z, wd, W, dt)
-    Ef = _transitions(w, z, wd, W, dt / nsub)
-    amp = np.zeros((M, 2))  # per mode: bounds of the value and of the acceleration terms
-    X0 = np.zeros((M, 4))
-    pv0 = np.zeros((nr, 4))
-    refining = False
-    t_ref0 = 0.0
-    t_ref1 = 0.0
-    js = 0
-    ns_r = 1
-    X = np.zeros((M, 4))  # state q, qd, u, v per mode
-    D = np.zeros((M, 3))  # q'', q''', q'''' per mode at the current instant
-    ob = np.zeros((nr, 4))  # per row: y, y', y'', y''' now
-    pv = np.zeros((nr, 4))  # the same at the interval's start (right-hand limits)
-    mx = np.zeros(3)  # maxima of exact values: w, w'', twist
-    hm = np.zeros(3)  # largest estimates (samples and Hermite extrema)
-    arg = np.zeros(2, dtype=np.int64)
-    # twist rows read lazily (unsplit grid): skipped over an interval where the bound
-    # sum_i max_r |R[r, i]| (|q_i| at both ends + 4/27 h |q_i'| at both ends) cannot reach the
-    # margin, the rule each row applies to itself (triangle inequality); their start values are
-    # then formed from the state saved at the interval's start when they are needed
-    lazy = (not split) and nr > n_out
+    Ef = _transitions(w, z, wd, W, hsub)
+    Et = np.empty((M, 6))
+    ext = np.empty((M, 2))
+    # ---- pass 1: the exact solution on the grid and at every event; a bound per interval
+    cap = n_steps + 2 * n_ax + 2
+    ST = np.empty((cap + 1, M, 4))  # state at the start of every interval (right-hand limit)
+    H = np.empty(cap)
+    B = np.zeros((cap, 3))  # bounds of |w|, |w''| over the output rows, of the twist (common)
     rmax = np.zeros(M)
     for r in range(n_out, nr):
         for i in range(M):
             rmax[i] = max(rmax[i], abs(R[r, i]))
-    Xs = np.zeros((M, 4))
-    Ds = np.zeros((M, 3))
-    width = 5 + 4 * M
-    S = np.zeros((_STORE, width))  # stored candidates: tau, h, estimate, kind, row, end state
-    nst = 0
+    has_tw = nr > n_out
+    X = np.zeros((M, 4))
+    D = np.zeros((M, 2))
+    pl = np.zeros((n_out, 4))  # per output row at the interval's start: low-mode y, y', y'', y'''
+    mx = np.zeros(3)
+    arg = np.zeros(2, dtype=np.int64)
+    nint = 0
     tc = 0.0
-    ie = 0  # next axle to enter
-    ix = 0  # next axle to leave
-    jg = 1  # next grid point
+    ie = 0
+    ix = 0
+    jg = 1
     first = True
     while True:
-        # events at tc (axle 1 enters at t = 0): jumps of v, then right-hand limits
         jumped = first
         first = False
         while True:
-            te_in = positions[ie] / speed if ie < n_ax else 1e300
-            te_out = positions[ix] / speed + t_cross if ix < n_ax else 1e300
+            te_in = t_in[ie] if ie < n_ax else 1e300
+            te_out = t_in[ix] + t_cross if ix < n_ax else 1e300
             if min(te_in, te_out) > tc:
                 break
             if te_in <= te_out:
@@ -361,179 +380,177 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
             jumped = True
         if jumped:
             for i in range(M):
-                D[i, 0], D[i, 1], D[i, 2] = _derivs(X[i, 0], X[i, 1], X[i, 2], X[i, 3], w[i], z[i], W[i])
-            for r in range(n_out if lazy else nr):
+                qa, qj, _ = _derivs(X[i, 0], X[i, 1], X[i, 2], X[i, 3], w[i], z[i], W[i])
+                D[i, 0] = qa
+                D[i, 1] = qj
+            for r in range(n_out):
                 a0 = 0.0
                 a1 = 0.0
                 a2 = 0.0
                 a3 = 0.0
                 for i in range(M):
-                    c = R[r, i]
-                    a0 += c * X[i, 0]
-                    a1 += c * X[i, 1]
-                    a2 += c * D[i, 0]
-                    a3 += c * D[i, 1]
-                pv[r, 0] = a0
-                pv[r, 1] = a1
-                pv[r, 2] = a2
-                pv[r, 3] = a3
-        else:
-            for r in range(n_out if lazy else nr):
-                for k in range(4):
-                    pv[r, k] = ob[r, k]
-        if lazy:
-            for i in range(M):
-                for k in range(4):
-                    Xs[i, k] = X[i, k]
-                for k in range(3):
-                    Ds[i, k] = D[i, k]
+                    if low[i]:
+                        c = R[r, i]
+                        a0 += c * X[i, 0]
+                        a1 += c * X[i, 1]
+                        a2 += c * D[i, 0]
+                        a3 += c * D[i, 1]
+                pl[r, 0] = a0
+                pl[r, 1] = a1
+                pl[r, 2] = a2
+                pl[r, 3] = a3
+        for i in range(M):
+            for k in range(4):
+                ST[nint, i, k] = X[i, k]
         if tc >= t_end:
             break
-        if refining:
-            # next point of the fine grid over the interval being refined
-            js += 1
-            t1 = t_ref1 if js >= ns_r else t_ref0 + js * ((t_ref1 - t_ref0) / ns_r)
-            h = t1 - tc
-            Eh = Ef
-            hE = dt / nsub
-        else:
-            # next instant: the next grid point or the next event, whichever comes first
-            tg = t_end if jg >= n_steps else jg * dt
-            te_in = positions[ie] / speed if ie < n_ax else 1e300
-            te_out = positions[ix] / speed + t_cross if ix < n_ax else 1e300
-            t1 = min(tg, te_in, te_out)
-            if t1 >= tg:
-                jg += 1
-            h = t1 - tc
-            Eh = E
-            hE = dt
-            if split:
-                for i in range(M):
-                    for k in range(4):
-                        X0[i, k] = X[i, k]
-                for r in range(nr):
-                    for k in range(4):
-                        pv0[r, k] = pv[r, k]
-        if abs(h - hE) <= 1e-12 * hE:
-            for i in range(M):
-                q, qd, u, v = X[i, 0], X[i, 1], X[i, 2], X[i, 3]
+        tg = t_end if jg >= n_steps else jg * dt
+        te_in = t_in[ie] if ie < n_ax else 1e300
+        te_out = t_in[ix] + t_cross if ix < n_ax else 1e300
+        t1 = min(tg, te_in, te_out)
+        if t1 >= tg:
+            jg += 1
+        h = t1 - tc
+        H[nint] = h
+        e4 = h ** 4 / 384.0
+        # per mode: the bound terms over this interval (from the start state), then the step
+        b_tw = 0.0
+        for i in range(M):
+            q, qd, u, v = X[i, 0], X[i, 1], X[i, 2], X[i, 3]
+            C, Dm = _amplitudes(q, qd, u, v, w[i], z[i], wd[i], W[i], al[i], be[i])
+            if abs(h - dt) <= 1e-12 * dt:
                 hq = q - (al[i] * u + be[i] * v)
                 hv = qd - W[i] * (al[i] * v - be[i] * u)
-                nq = Eh[i, 0] * hq + Eh[i, 1] * hv
-                nv = Eh[i, 2] * hq + Eh[i, 3] * hv
-                nu = u * Eh[i, 4] + v * Eh[i, 5]
-                nw = v * Eh[i, 4] - u * Eh[i, 5]
+                nq = E[i, 0] * hq + E[i, 1] * hv
+                nv = E[i, 2] * hq + E[i, 3] * hv
+                nu = u * E[i, 4] + v * E[i, 5]
+                nw = v * E[i, 4] - u * E[i, 5]
                 X[i, 0] = nq + al[i] * nu + be[i] * nw
                 X[i, 1] = nv + W[i] * (al[i] * nw - be[i] * nu)
                 X[i, 2] = nu
                 X[i, 3] = nw
-        else:
-            for i in range(M):
-                X[i, 0], X[i, 1], X[i, 2], X[i, 3] = _prop(X[i, 0], X[i, 1], X[i, 2], X[i, 3], w[i], z[i],
-                                                           wd[i], W[i], al[i], be[i], h)
-        for i in range(M):
-            D[i, 0], D[i, 1], D[i, 2] = _derivs(X[i, 0], X[i, 1], X[i, 2], X[i, 3], w[i], z[i], W[i])
-        if split and not refining:
-            if _coarse_reaches(X0, X, D, R, n_out, low, w, z, wd, W, al, be, h, amp, mx, hm, arg):
-                # roll back and sample this interval on the fine grid
-                for i in range(M):
-                    for k in range(4):
-                        X[i, k] = X0[i, k]
-                for r in range(nr):
-                    for k in range(4):
-                        ob[r, k] = pv0[r, k]
-                refining = True
-                t_ref0 = tc
-                t_ref1 = t1
-                js = 0
-                ns_r = max(1, int(math.ceil(h / (dt / nsub) - 1e-9)))
-                continue
-            tc = t1
-            _rows_now(X, D, R, ob)
-            continue
-        tc = t1
-        if refining and js >= ns_r:
-            refining = False
-        # samples and Hermite candidates of every row over [tc - h, tc]
-        skip_tw = False
-        if lazy:
-            b0 = 0.0
-            b1 = 0.0
-            bv = 0.0
-            for i in range(M):
-                b0 += rmax[i] * abs(Xs[i, 0])
-                b1 += rmax[i] * abs(X[i, 0])
-                bv += rmax[i] * (abs(Xs[i, 1]) + abs(X[i, 1]))
-            skip_tw = h > 0.0 and max(b0, b1) + (4.0 / 27.0) * h * bv < (1.0 - _MARGIN) * hm[2]
-        for r in range(nr):
-            if r >= n_out and lazy:
-                if skip_tw:
-                    continue
-                a0 = 0.0
-                a1 = 0.0
-                a2 = 0.0
-                a3 = 0.0
-                for i in range(M):
-                    c = R[r, i]
-                    a0 += c * Xs[i, 0]
-                    a1 += c * Xs[i, 1]
-                    a2 += c * Ds[i, 0]
-                    a3 += c * Ds[i, 1]
-                pv[r, 0] = a0
-                pv[r, 1] = a1
-                pv[r, 2] = a2
-                pv[r, 3] = a3
-            a0 = 0.0
-            a1 = 0.0
-            a2 = 0.0
-            a3 = 0.0
+            else:
+                X[i, 0], X[i, 1], X[i, 2], X[i, 3] = _prop(q, qd, u, v, w[i], z[i], wd[i], W[i],
+                                                           al[i], be[i], h)
+            qa, qj, _ = _derivs(X[i, 0], X[i, 1], X[i, 2], X[i, 3], w[i], z[i], W[i])
+            D[i, 0] = qa
+            D[i, 1] = qj
+            w2 = w[i] * w[i]
+            W2 = W[i] * W[i]
+            if low[i]:
+                a0 = e4 * (w2 * w2 * C + W2 * W2 * Dm)
+                a1 = e4 * (w2 * w2 * w2 * C + W2 * W2 * W2 * Dm)
+                bq = max(abs(q), abs(X[i, 0])) + (4.0 / 27.0) * h * (abs(qd) + abs(X[i, 1])) + a0
+            else:
+                a0 = C + Dm
+                a1 = w2 * C + W2 * Dm
+                bq = a0
+            b_tw += rmax[i] * bq
+            ext[i, 0] = a0  # the high modes' amplitudes, the low modes' interpolation errors
+            ext[i, 1] = a1
+        B[nint, 2] = b_tw
+        b0 = 0.0
+        b1 = 0.0
+        for r in range(n_out):
+            f0 = 0.0
+            f2 = 0.0
+            l0 = 0.0
+            l1 = 0.0
+            l2 = 0.0
+            l3 = 0.0
+            x0 = 0.0
+            x1 = 0.0
             for i in range(M):
                 c = R[r, i]
-                a0 += c * X[i, 0]
-                a1 += c * X[i, 1]
-                a2 += c * D[i, 0]
-                a3 += c * D[i, 1]
-            ob[r, 0] = a0
-            ob[r, 1] = a1
-            ob[r, 2] = a2
-            ob[r, 3] = a3
-            for kk in range(2 if r < n_out else 1):
-                kind = kk if r < n_out else 2
-                j = 2 * kk
-                y = abs(ob[r, j])
-                if y > mx[kind]:
-                    mx[kind] = y
-                    if kind < 2:
-                        arg[kind] = r
-                if y > hm[kind]:
-                    hm[kind] = y
-                # |p| <= max(|y0|, |y1|) + (4/27) h (|m0| + |m1|) (bounds of the Hermite basis)
-                bound = max(abs(pv[r, j]), y) + (4.0 / 27.0) * h * (abs(pv[r, j + 1]) + abs(ob[r, j + 1]))
-                if h <= 0.0 or bound < (1.0 - _MARGIN) * hm[kind]:
+                f0 += c * X[i, 0]
+                f2 += c * D[i, 0]
+                x0 += abs(c) * ext[i, 0]
+                x1 += abs(c) * ext[i, 1]
+                if low[i]:
+                    l0 += c * X[i, 0]
+                    l1 += c * X[i, 1]
+                    l2 += c * D[i, 0]
+                    l3 += c * D[i, 1]
+            if abs(f0) > mx[0]:
+                mx[0] = abs(f0)
+                arg[0] = r
+            if abs(f2) > mx[1]:
+                mx[1] = abs(f2)
+                arg[1] = r
+            b0 = max(b0, max(abs(pl[r, 0]), abs(l0)) + (4.0 / 27.0) * h * (abs(pl[r, 1]) + abs(l1)) + x0)
+            b1 = max(b1, max(abs(pl[r, 2]), abs(l2)) + (4.0 / 27.0) * h * (abs(pl[r, 3]) + abs(l3)) + x1)
+            pl[r, 0] = l0
+            pl[r, 1] = l1
+            pl[r, 2] = l2
+            pl[r, 3] = l3
+        B[nint, 0] = b0
+        B[nint, 1] = b1
+        nint += 1
+        tc = t1
+    # ---- pass 2: intervals whose bound can reach the maxima, in decreasing order of the bound
+    # (a bound below the largest exact value found cannot hold the maximum)
+    Xs = np.empty((M, 4))
+    Xe = np.empty((M, 4))
+    Dd = np.empty((M, 2))
+    amp = np.empty((M, 2))
+    prow = np.empty((nr, 4))
+    erow = np.empty((nr, 2))
+    need = np.zeros(3, dtype=np.bool_)
+    for part in range(2):
+        if part == 1 and not has_tw:
+            break
+        if part == 0 and n_out == 0:
+            continue
+        ncand = 0
+        for n in range(nint):
+            if part == 0:
+                if B[n, 0] >= mx[0] or B[n, 1] >= mx[1]:
+                    ncand += 1
+            elif B[n, 2] > 0.0:
+                ncand += 1
+        cand = np.empty(ncand, dtype=np.int64)
+        key = np.empty(ncand)
+        k = 0
+        for n in range(nint):
+            if part == 0:
+                if B[n, 0] >= mx[0] or B[n, 1] >= mx[1]:
+                    cand[k] = n
+                    key[k] = -max(B[n, 0] / max(mx[0], 1e-300), B[n, 1] / max(mx[1], 1e-300))
+                    k += 1
+            elif B[n, 2] > 0.0:
+                cand[k] = n
+                key[k] = -B[n, 2]
+                k += 1
+        order = np.argsort(key)
+        for o in range(ncand):
+            n = cand[order[o]]
+            if part == 0:
+                need[0] = B[n, 0] >= mx[0]
+                need[1] = B[n, 1] >= mx[1]
+                need[2] = False
+                if not (need[0] or need[1]):
                     continue
-                nroot, tau1, val1, tau2, val2 = _hermite2(h, pv[r, j], pv[r, j + 1], ob[r, j], ob[r, j + 1])
-                for c in range(nroot):
-                    tau = tau1 if c == 0 else tau2
-                    val = val1 if c == 0 else val2
-                    if val > hm[kind]:
-                        hm[kind] = val
-                    if val < (1.0 - _MARGIN) * hm[kind]:
-                        continue
-                    if nst == _STORE:
-                        nst = _prune(S, nst, hm)
-                        if 2 * nst > _STORE:  # a steady response keeps them all: locate them now
-                            nst = _flush(S, nst, w, z, wd, W, al, be, R, mx, arg)
-                    S[nst, 0] = tau - h
-                    S[nst, 1] = h
-                    S[nst, 2] = val
-                    S[nst, 3] = kind
-                    S[nst, 4] = r
-                    for i in range(M):
-                        for k in range(4):
-                            S[nst, 5 + 4 * i + k] = X[i, k]
-                    nst += 1
-    nst = _prune(S, nst, hm)
-    _flush(S, nst, w, z, wd, W, al, be, R, mx, arg)
+                r0 = 0
+                r1 = n_out
+            else:
+                if B[n, 2] < mx[2]:
+                    break
+                need[0] = False
+                need[1] = False
+                need[2] = True
+                r0 = n_out
+                r1 = nr
+            h = H[n]
+            ns = max(1, int(math.ceil(h / hsub - 1e-9))) if split else 1
+            hf = h / ns
+            if abs(hf - hsub) <= 1e-12 * hsub:
+                for i in range(M):
+                    for kk in range(6):
+                        Et[i, kk] = Ef[i, kk]
+            else:
+                _fill_transitions(w, z, wd, W, hf, Et)
+            _refine(ST[n], hf, ns, r0, r1, n_out, need, w, z, wd, W, al, be, R, Et, Xs, Xe, Dd, amp,
+                    prow, erow, mx, arg)
     res[0] = mx[0]
     res[1] = mx[1]
     res[2] = mx[2]
