@@ -59,6 +59,9 @@ _LOW = 2.0
 bounded by their amplitudes and sampled finely only where they may reach the maxima."""
 _SPLIT = 2
 """The split applies when the fine grid has at least this many points per coarse one."""
+_FEW_TWIST = 16
+"""Up to this many twist rows are sampled in the first pass, each with its own bound; more share
+one bound (the triangle inequality over the modes) and are sampled in the second pass only."""
 
 
 @njit(cache=True, inline="always")
@@ -352,7 +355,8 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
     has_tw = nr > n_out
     X = np.zeros((M, 4))
     D = np.zeros((M, 2))
-    pl = np.zeros((n_out, 4))  # per output row at the interval's start: low-mode y, y', y'', y'''
+    pl = np.zeros((nr, 4))  # per row at the interval's start: low-mode y, y', y'', y'''
+    few_tw = nr - n_out <= _FEW_TWIST  # twist rows sampled in pass 1, each with its own bound
     mx = np.zeros(3)
     arg = np.zeros(2, dtype=np.int64)
     nint = 0
@@ -485,6 +489,26 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
             pl[r, 3] = l3
         B[nint, 0] = b0
         B[nint, 1] = b1
+        if few_tw:
+            bt = 0.0
+            for r in range(n_out, nr):
+                f0 = 0.0
+                l0 = 0.0
+                l1 = 0.0
+                x0 = 0.0
+                for i in range(M):
+                    c = R[r, i]
+                    f0 += c * X[i, 0]
+                    x0 += abs(c) * ext[i, 0]
+                    if low[i]:
+                        l0 += c * X[i, 0]
+                        l1 += c * X[i, 1]
+                if abs(f0) > mx[2]:
+                    mx[2] = abs(f0)
+                bt = max(bt, max(abs(pl[r, 0]), abs(l0)) + (4.0 / 27.0) * h * (abs(pl[r, 1]) + abs(l1)) + x0)
+                pl[r, 0] = l0
+                pl[r, 1] = l1
+            B[nint, 2] = bt
         nint += 1
         tc = t1
     # ---- pass 2: intervals whose bound can reach the maxima, in decreasing order of the bound

@@ -234,13 +234,52 @@ def output_matrix(bridge, options) -> np.ndarray:
 
 
 def twist_rows(bridge) -> np.ndarray:
-    """Rows of the deck twist at the points of the twist grid, shape ``(n_grid, M)`` (``(0, M)``: none).
+    """Rows of the deck twist whose largest ``|row @ q|`` is the largest twist over the deck,
+    shape ``(n, M)`` (``(0, M)``: no torsion).
 
-    See :func:`trainbridge.structures.torsion.twist_matrix`.
+    The rows of the twist grid (:func:`trainbridge.structures.torsion.twist_matrix`) reduced to
+    those that can be the largest for some modal state (:func:`governing_rows`).
     """
     from ..structures.torsion import twist_matrix
 
-    return twist_matrix(bridge)
+    return governing_rows(twist_matrix(bridge))
+
+
+GOVERNING_MAX_RANK = 8
+"""Above this many independent columns the rows are kept as they are (the hull grows costly)."""
+
+
+def governing_rows(rows) -> np.ndarray:
+    """The rows ``a_r`` that attain ``max_r |a_r . q|`` for some ``q``.
+
+    ``max_r |a_r . q|`` is the support function of the convex hull of ``{a_r, -a_r}`` in the
+    direction ``q``; a linear function takes its maximum over a polytope at a vertex, so the
+    hull's vertices give the same maximum as all the rows, for every ``q`` (to rounding). The
+    rows are first written in the basis of their own span (singular vectors), where the hull is
+    full-dimensional. With rank 1 one row remains; above :data:`GOVERNING_MAX_RANK`, or if the
+    hull cannot be formed, all rows are kept.
+    """
+    a = np.ascontiguousarray(np.asarray(rows, dtype=float))
+    n = a.shape[0]
+    if n <= 2:
+        return a
+    _, sv, vt = np.linalg.svd(a, full_matrices=False)
+    if not sv[0] > 0.0:
+        return a[:1]
+    k = int(np.sum(sv > 1e-12 * sv[0]))
+    p = a @ vt[:k].T
+    if k == 1:
+        return a[[int(np.argmax(np.abs(p[:, 0])))]]
+    if k > GOVERNING_MAX_RANK:
+        return a
+    from scipy.spatial import ConvexHull, QhullError
+
+    try:
+        hull = ConvexHull(np.vstack([p, -p]))
+    except (QhullError, ValueError):
+        return a
+    keep = np.unique(hull.vertices % n)
+    return np.ascontiguousarray(a[keep])
 
 
 def check_structure(bridge) -> None:
