@@ -6,8 +6,11 @@ trains, 100-420 km/h. Every ratio is measured in the same process:
 * accuracy: max |w| and |w''| at midspan of the sine fast path, of the general path (the same
   sines given as plain numpy functions, ``sine_span`` None) and of the previous fast path
   (commit 720383b, read from git) against the closed form sampled every 20 us around every
-  candidate peak of a 16-per-period scan, over whole envelopes (``--every 1``) for 1, 3, 10 modes;
-* cost in modes: CPU time per passage of the new and the old path for 1, 3, 10, 25 modes;
+  candidate peak of a 16-per-period scan and at the axle events there, over whole envelopes
+  (``--every 1``) for 1, 3, 10 modes;
+* cost in modes: CPU time per passage of the sine path, of the one-pass exact-maxima kernel
+  (6f512ae) and of the previous path for 1, 3, 10, 25 modes;
+* torsion: the deck twist's cost (2 bending + 2 torsion modes against four bending modes);
 * threads: wall time of 25- and 321-speed sweeps on one thread, on all threads, and as chosen;
 * any structure: a two-span deck (2 x 15 m, exact Euler-Bernoulli modes, 4 modes) against
   scipy ``solve_ivp`` (DOP853, rtol 1e-11) on the same modal equations: time and maxima.
@@ -38,20 +41,23 @@ from _modal_reference import modal_ivp  # noqa: E402
 from test_moving_loads_general import SineShapes, TwoSpans  # noqa: E402
 
 OLD_COMMIT = "720383b"
+"""The fast path the issue measured (maxima read on the grid, biased low)."""
+ONE_PASS_COMMIT = "6f512ae"
+"""The exact-maxima kernel read in one pass (candidates within a margin of the estimates)."""
 
 
-def old_kernels():
-    """The fast path before this change, compiled from git (None when git or the commit is missing)."""
+def old_kernels(commit=OLD_COMMIT):
+    """The sine kernels of ``commit``, compiled from git (None when git or the commit is missing)."""
     try:
         src = subprocess.run(
-            ["git", "-C", HERE, "show", f"{OLD_COMMIT}:src/trainbridge/solvers/_moving_loads_kernels.py"],
+            ["git", "-C", HERE, "show", f"{commit}:src/trainbridge/solvers/_moving_loads_kernels.py"],
             capture_output=True, check=True, text=True).stdout
     except (OSError, subprocess.CalledProcessError):
         return None
-    path = os.path.join(tempfile.mkdtemp(), "old_moving_loads_kernels.py")
+    path = os.path.join(tempfile.mkdtemp(), f"kernels_{commit}.py")
     with open(path, "w") as fh:
         fh.write(src)
-    spec = importlib.util.spec_from_file_location("old_moving_loads_kernels", path)
+    spec = importlib.util.spec_from_file_location(f"kernels_{commit}", path)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     return mod
@@ -69,7 +75,9 @@ def old_sweep(old, bridge, train, speeds):
 
 def exact_maxima(b, train, V, dt=20e-6):
     """Closed form sampled every ``dt`` around each sample within 3 % of a 16-per-period scan's
-    maximum (the scan loses at most 1 - cos(pi/16) = 1.9 %)."""
+    maximum (the scan loses at most 1 - cos(pi/16) = 1.9 %), and at every axle entry and exit
+    in those windows (the jerk jumps there: a peak of the acceleration at an event is a kink,
+    which a sampling every ``dt`` misses by up to its slope times ``dt / 2``)."""
     t_end = ml.analysis_duration(b, train, V)
     step = 1.0 / (16 * ml.highest_frequency(b, V))
     tc = np.linspace(0.0, t_end, int(math.ceil(t_end / step)) + 1)
@@ -77,8 +85,11 @@ def exact_maxima(b, train, V, dt=20e-6):
     out = []
     for kind, y in enumerate(coarse):
         near = np.flatnonzero(y >= 0.97 * y.max())
+        events = np.concatenate([train.positions / V, (train.positions + b.span) / V])
         times = np.unique(np.concatenate(
-            [np.arange(tc[max(p - 1, 0)], tc[min(p + 1, tc.size - 1)], dt) for p in near]))
+            [np.arange(tc[max(p - 1, 0)], tc[min(p + 1, tc.size - 1)], dt) for p in near]
+            + [events[(events >= tc[max(p - 1, 0)]) & (events <= tc[min(p + 1, tc.size - 1)])]
+               for p in near]))
         out.append(max(np.abs(ml.response(b, train, V, times)[kind]).max(), y.max()))
     return out
 
@@ -111,17 +122,20 @@ def accuracy(args, old):
         sys.stdout.flush()
 
 
-def cost_in_modes(old):
+def cost_in_modes(old, one_pass):
     import numba
 
-    print("\n## cost in modes (one thread, CPU time per passage; 10 HSLM-A x 100-420 km/h every 10 km/h, midspan)")
-    print("| modes | steps per passage (mean) | new sine path | general path | previous path | new/previous |")
-    print("|---|---|---|---|---|---|")
+    print("\n## cost in modes (one thread, CPU time per passage, best of 3 interleaved; 10 HSLM-A x "
+          "100-420 km/h every 10 km/h, midspan)")
+    print(f"| modes | fine steps per passage (mean) | sine path | one-pass kernel ({ONE_PASS_COMMIT}) | "
+          f"previous path ({OLD_COMMIT}) | general path | sine/one-pass | sine/previous | sine/(1 mode) |")
+    print("|---|---|---|---|---|---|---|---|---|")
     v = np.arange(100.0, 420.1, 10.0) / 3.6
     trains = [hslm_a(n) for n in range(1, 11)]
     k = ml._get_kernels()
     available = numba.get_num_threads()
     numba.set_num_threads(1)
+    base = math.nan
     for M in (1, 3, 10, 25):
         b = fig1(M)
         g = SineShapes(b)
@@ -134,18 +148,90 @@ def cost_in_modes(old):
                 "general": lambda tr: ml.sweep_maxima(g, tr, v)}
         if old is not None:
             runs["old"] = lambda tr: old_sweep(old, b, tr, v)
+        if one_pass is not None:
+            runs["one"] = lambda tr: kernel_sweep(one_pass, b, tr, v)
         times = {}
         for name, run in runs.items():
             run(trains[0])  # compile / load the cache
+        for _ in range(1 if M == 25 else 3):
+            for name, run in runs.items():
+                t0 = time.process_time()
+                for tr in trains:
+                    run(tr)
+                t = (time.process_time() - t0) / (len(trains) * v.size)
+                times[name] = min(times.get(name, math.inf), t)
+        base = base if M > 1 else times["new"]
+        o = times.get("old", math.nan)
+        p = times.get("one", math.nan)
+        print(f"| {M} | {steps:.0f} | {1e3 * times['new']:.3f} ms | {1e3 * p:.3f} ms | {1e3 * o:.3f} ms | "
+              f"{1e3 * times['general']:.3f} ms | {times['new'] / p:.2f} | {times['new'] / o:.2f} | "
+              f"{times['new'] / base:.2f} |")
+        sys.stdout.flush()
+    numba.set_num_threads(available)
+
+
+def kernel_sweep(mod, structure, train, speeds, rows=None, twist=None):
+    """Passage maxima through the sine kernels of module ``mod`` (a version compiled from git)."""
+    saved = ml._get_kernels
+    ml._get_kernels = lambda: mod
+    try:
+        if rows is None:
+            rows = structure.shapes(np.array([0.5 * structure.length]))
+        out = ml.sweep_outputs(structure, train, speeds, rows, twist)
+    finally:
+        ml._get_kernels = saved
+    return out[:, 0], out[:, 1]
+
+
+def torsion(one_pass):
+    """Cost of the deck twist: 2 bending + 2 torsion modes against four bending modes."""
+    import numba
+
+    from trainbridge.io.case import parse_case
+    from trainbridge.solvers.shapes import output_matrix, twist_rows
+    from trainbridge.structures.torsion import twist_matrix
+
+    print("\n## torsion (one thread, CPU time per passage, best of 3 interleaved; 10 HSLM-A x 100-420 km/h "
+          "every 10 km/h; 25 m deck of docs/torsion.md, e = 2.2 m, read at midspan of the loaded track)")
+    c = parse_case({"bridge": {"span": 25.0, "mass_per_length": 22000.0, "frequency": 6.0, "damping": 0.01,
+                               "modes": 2, "torsional_stiffness": 1.46e10, "polar_mass_moment": 112500.0,
+                               "torsion_modes": 2},
+                    "train": {"name": "hslm-a1", "model": "moving-loads", "eccentricity": 2.2},
+                    "speeds": {"values": [250.0]}})
+    deck = c.bridge
+    rows = output_matrix(deck, c.options)
+    every, governing = twist_matrix(deck), twist_rows(deck)
+    bending = fig1(4)
+    v = np.arange(100.0, 420.1, 10.0) / 3.6
+    trains = [hslm_a(n) for n in range(1, 11)]
+    k = ml._get_kernels()
+    runs = {
+        "four bending modes": lambda tr: kernel_sweep(k, bending, tr, v),
+        "2 + 2 modes, no twist read": lambda tr: kernel_sweep(k, deck, tr, v, rows),
+        f"2 + 2 modes, twist: the {governing.shape[0]} governing rows": lambda tr: kernel_sweep(k, deck, tr, v, rows, governing),
+        f"2 + 2 modes, twist: all {every.shape[0]} rows": lambda tr: kernel_sweep(k, deck, tr, v, rows, every),
+    }
+    if one_pass is not None:
+        runs[f"one-pass kernel ({ONE_PASS_COMMIT}), all {every.shape[0]} rows"] = (
+            lambda tr: kernel_sweep(one_pass, deck, tr, v, rows, every))
+    available = numba.get_num_threads()
+    numba.set_num_threads(1)
+    times = {}
+    for run in runs.values():
+        run(trains[0])
+    for _ in range(3):
+        for name, run in runs.items():
             t0 = time.process_time()
             for tr in trains:
                 run(tr)
-            times[name] = (time.process_time() - t0) / (len(trains) * v.size)
-        o = times.get("old", math.nan)
-        print(f"| {M} | {steps:.0f} | {1e3 * times['new']:.3f} ms | {1e3 * times['general']:.3f} ms | "
-              f"{1e3 * o:.3f} ms | {times['new'] / o:.2f} |")
-        sys.stdout.flush()
+            times[name] = min(times.get(name, math.inf), (time.process_time() - t0) / (len(trains) * v.size))
     numba.set_num_threads(available)
+    base = times["four bending modes"]
+    print("| case | per passage | / four bending modes |")
+    print("|---|---|---|")
+    for name, t in times.items():
+        print(f"| {name} | {1e3 * t:.3f} ms | {t / base:.2f} |")
+    sys.stdout.flush()
 
 
 def threads():
@@ -211,18 +297,21 @@ def main():
     ap.add_argument("--every", type=float, default=1.0, help="km/h between speeds of the accuracy envelope")
     ap.add_argument("--modes", type=int, nargs="+", default=[1, 3, 10])
     ap.add_argument("--skip-accuracy", action="store_true")
-    ap.add_argument("--only", choices=("cost", "accuracy"), help="run one part only")
+    ap.add_argument("--only", choices=("cost", "torsion", "accuracy"), help="run one part only")
     args = ap.parse_args()
     print(f"machine: {os.cpu_count()} cores; load average {os.getloadavg()[0]:.2f}")
     old = old_kernels()
-    if old is None:
-        print(f"(previous path {OLD_COMMIT} not available from git: its columns are left out)")
-    if args.only != "accuracy":
-        cost_in_modes(old)
+    one_pass = old_kernels(ONE_PASS_COMMIT)
+    if old is None or one_pass is None:
+        print(f"(kernels of {OLD_COMMIT} / {ONE_PASS_COMMIT} not available from git: their columns are left out)")
+    if args.only in (None, "cost"):
+        cost_in_modes(old, one_pass)
+    if args.only in (None, "torsion"):
+        torsion(one_pass)
     if args.only is None:
         threads()
         any_structure()
-    if not args.skip_accuracy and args.only != "cost":
+    if not args.skip_accuracy and args.only in (None, "accuracy"):
         accuracy(args, old)
 
 

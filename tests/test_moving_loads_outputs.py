@@ -187,7 +187,7 @@ def test_history_on_the_output_line_matches_the_sweep():
 
 def test_work_estimate_counts_the_output_points_and_twist_rows():
     """The travelling-loads sweep reads every output row at every sample: the estimate's work
-    grows with the twist rows of a torsional deck (a few hundred) and with the output points."""
+    grows with the twist rows of a torsional deck (those that can govern) and with the output points."""
     from trainbridge.solvers import cost
     from trainbridge.solvers.shapes import twist_rows
 
@@ -197,8 +197,8 @@ def test_work_estimate_counts_the_output_points_and_twist_rows():
     v = np.array([200.0, 300.0]) / 3.6
     opts = AnalysisOptions()
     plain = cost.moving_loads(b, tr, v, opts, False)
-    n_tw = twist_rows(line).shape[0]  # the rows the solver reads (its own grid)
-    assert n_tw > 100
+    n_tw = twist_rows(line).shape[0]  # the rows the solver reads
+    assert n_tw >= 2
     tors = cost.moving_loads(line, tr, v, opts, False)
     per_step = tors.work / (tors.steps * int(line.modes))
     assert per_step == pytest.approx((1.0 + 0.5 * (1 + n_tw)) / 1.5, rel=1e-12)

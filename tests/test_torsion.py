@@ -239,3 +239,34 @@ def test_case_builds_the_view_on_the_train_line():
     assert c.bridge_with_damping(0.02).eccentricity == 2.2
     # no torsion: the eccentricity changes nothing
     assert isinstance(_case(train={"eccentricity": 1.0}).bridge, Bridge)
+
+
+def test_governing_twist_rows_give_the_largest_twist_of_all_rows():
+    """The hull vertices of +-rows give max_r |row . q| of all rows for any modal state q
+    (random states, 2 and 3 torsion modes, a simply supported and a continuous deck)."""
+    from trainbridge.io.case import parse_case
+    from trainbridge.solvers.shapes import governing_rows, twist_rows
+    from trainbridge.structures.torsion import twist_matrix
+
+    rng = np.random.default_rng(7)
+    decks = [{"span": L, "mass_per_length": 22000.0, "frequency": 6.0, "damping": 0.01, "modes": 2},
+             {"type": "continuous", "spans": [15.0, 20.0, 15.0], "mass_per_length": 12000.0,
+              "bending_stiffness": 2.0e10, "damping": 0.02, "modes": 3}]
+    for bridge in decks:
+        for tm in (2, 3):
+            b = dict(bridge, torsional_stiffness=GJ, polar_mass_moment=IP, torsion_modes=tm)
+            c = parse_case({"bridge": b, "train": {"name": "hslm-a1", "eccentricity": 2.2},
+                            "speeds": {"values": [250.0]}})
+            every = twist_matrix(c.bridge)
+            kept = twist_rows(c.bridge)
+            assert 0 < kept.shape[0] <= every.shape[0]
+            q = rng.normal(size=(20000, every.shape[1])) * rng.uniform(0.1, 10.0, every.shape[1])
+            full = np.abs(q @ every.T).max(axis=1)
+            assert np.allclose(np.abs(q @ kept.T).max(axis=1), full, rtol=1e-12, atol=0.0)
+    # the 2 torsion modes of a simply supported span: the hull of a parabola arc and its mirror
+    c = parse_case({"bridge": dict(decks[0], torsional_stiffness=GJ, polar_mass_moment=IP, torsion_modes=2),
+                    "train": {"name": "hslm-a1", "eccentricity": 2.2}, "speeds": {"values": [250.0]}})
+    assert twist_rows(c.bridge).shape[0] <= 8
+    # rank one: one row; a single row stays
+    a = np.outer(np.linspace(-1.0, 2.0, 7), [1.0, 0.5])
+    assert np.array_equal(governing_rows(a), a[[6]])

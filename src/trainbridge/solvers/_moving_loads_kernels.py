@@ -57,7 +57,7 @@ _DETUNE = 1e-8
 _LOW = 2.0
 """Sine modes: modes up to this times the lowest frequency set the sampling grid; the others are
 bounded by their amplitudes and sampled finely only where they may reach the maxima."""
-_SPLIT = 2
+_SPLIT = 1.5
 """The split applies when the fine grid has at least this many points per coarse one."""
 _FEW_TWIST = 16
 """Up to this many twist rows are sampled in the first pass, each with its own bound; more share
