@@ -148,13 +148,14 @@ def _drivers(cost: Cost, *, rate, rate_field, duration, train, speeds, dofs, dof
 # the estimators of the registry
 # ---------------------------------------------------------------------------
 def _output_rows(bridge, options) -> int:
-    """Rows a travelling-loads sweep reads at every sample: output points plus twist points."""
+    """Rows a travelling-loads sweep reads at every sample: output points plus the twist rows
+    that can govern (:func:`~trainbridge.solvers.shapes.twist_rows`)."""
     pos = getattr(options, "positions", None)
     rows = len(pos) if pos else 1
     if hasattr(bridge, "twist_shapes"):
-        from ..structures.torsion import deck_twist_grid
+        from .shapes import twist_rows
 
-        rows += int(deck_twist_grid(bridge).size)
+        rows += int(twist_rows(bridge).shape[0])
     return rows
 
 
