@@ -24,12 +24,17 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ._modal_propagator import MARGIN, SUB_STEP_PHASE, affine_step, cubic_extrema, locate, state_at, step_coefficients
+from ._modal_propagator import (MARGIN, SUB_STEP_PHASE, affine_step, cubic_extrema, locate, poly_derivs,
+                                poly_response, state_at, step_coefficients)
 from ._newmark import correct, modal_step, predict, prewarp
 from ._shape_kernels import evaluate as _eval_shapes
 
 SUMMARY = 10
 """Entries of a passage summary (see :func:`passage`)."""
+
+FORCE_TREND = True
+"""Exact modal step: the in-step force correction takes the contact force's change over the
+step from the previous step (else the force is held at its start value in the correction)."""
 
 
 @njit(cache=True)
@@ -164,6 +169,23 @@ def _solve_small(a, b, n):
 
 
 @njit(cache=True)
+def parabola_extremum(a, b, y0, y1, y2, sgn):
+    """Extremum of the parabola through ``(-a, y0), (0, y1), (b, y2)`` (``sgn`` -1: the smallest, +1:
+    the largest value) on ``[-a, b]``: its vertex if that is an extremum of the kind, else ``y1``."""
+    d1 = (y1 - y0) / a
+    d2 = (y2 - y1) / b
+    c2 = (d2 - d1) / (a + b)
+    if sgn * c2 >= 0.0:
+        return y1
+    # p(t) = y1 + beta t + c2 t^2 with beta = d1 + c2 a
+    beta = d1 + c2 * a
+    t = -beta / (2.0 * c2)
+    if t < -a or t > b:
+        return y1
+    return y1 + beta * t + c2 * t * t
+
+
+@njit(cache=True)
 def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out_mat, twist_mat,
             sine_span, knots, tphi, tdphi, tddphi,
             d, loads, comp_nt, comp_nw, comp_w, Mtt, Ctt, Ktt, Ctw, Ktw, Mww, Cww, Kww,
@@ -196,6 +218,18 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
     also inside every step, on the exact solution, where the cubic Hermite interpolant of the
     values and their derivatives (velocity, jerk) has an interior extremum. Otherwise the bridge
     modes use the Newmark step with pre-warped frequencies and the maxima are the grid samples.
+
+    In-step force (exact modal step): the modal force of wheel ``k`` over a step is
+    ``F_k(sigma) phi_i(x_k(sigma))``, ``sigma = s / h``. The ramp between the end values carries
+    ``F phi`` at both ends; the rest is added as a known force that vanishes at both ends: the
+    shape along the travel is the cubic Hermite of ``phi`` and ``h V phi'`` at both ends
+    (``phi = lin + sigma (1 - sigma) (A (1 - sigma) + B sigma)``, ``A = h V phi'_0 - dphi``,
+    ``B = dphi - h V phi'_1``), the force linear from ``F_0`` with its change over the previous
+    step (``F_1 ~ F_0 + (F_0 - F_-1) h / h_prev``): ``F phi - lin(F phi) = sigma (1 - sigma)
+    (-dF dphi + (F_0 (1 - sigma) + F_1 sigma)(A (1 - sigma) + B sigma))``. With constant forces
+    this is the travelling-load problem, reproduced to 1e-7 (tests/test_coupled_exact.py).
+    The contact-force ratios are also read between the grid points: the extremum of the
+    parabola through the last three samples of each axle on the bridge.
     In both cases every step solves for the end-of-step modal forces ``f`` (each mode's end state
     is affine in its own end force): ``(I + sum_j a_j T_j) f = sum_j a_j g_j`` over the wheels on
     the bridge, ``g_j`` the contact force with ``f = 0`` and ``T_j`` its sensitivity to ``f``
@@ -258,6 +292,19 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
     v_prev = np.zeros(nm)
     a_prev = np.zeros(nm)
     troots = np.zeros(4)
+    # in-step force correction (exact modal step): shapes and slopes at the step start, last forces
+    cpoly = np.zeros((nm, 5))
+    ph0 = np.zeros((nc, nwm, nm))
+    dph0 = np.zeros((nc, nwm, nm))
+    dph1 = np.zeros((nc, nwm, nm))
+    valid0 = np.zeros((nc, nwm), dtype=np.bool_)
+    f_last = loads.copy()
+    f_prev = loads.copy()
+    f_prev2 = loads.copy()
+    n_on = np.zeros(n_axles, dtype=np.int64)
+    h_last = 1.0
+    phs = np.zeros(nm)
+    dphs = np.zeros(nm)
     # read-out sub-intervals per step (exact modal step): omega_M h_sub <= SUB_STEP_PHASE
     om_max = 0.0
     for i in range(nm):
@@ -379,6 +426,7 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
                     KQ[c, j, l] = sk
         for sub in range(1, counts[iv] + 1):
             istep += 1
+            t_start = t0 + (sub - 1) * h
             if sub == counts[iv] and iv + 1 < counts.size:
                 t1 = starts[iv + 1]
             else:
@@ -401,6 +449,63 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
                     V0[i] = vqp[i] + g * A0[i]
                     s0[i] = b * s2[i]
                     s1[i] = g * s2[i]
+            # mode shapes at the wheels on the bridge at the end of the step; with the exact modal
+            # step, the in-step force correction (see the module docstring)
+            if exact_modes:
+                for i in range(nm):
+                    for n in range(5):
+                        cpoly[i, n] = 0.0
+            hv = h * speed
+            for c in range(nc):
+                if not active[c]:
+                    continue
+                for j in range(comp_nw[c]):
+                    if not onI[c, j]:
+                        valid0[c, j] = False
+                        continue
+                    k = comp_w[c, j]
+                    x = speed * t1 - d[k]
+                    _eval_shapes(x, nm, sine_span, knots, tphi, tdphi, tddphi, phi, dphi, ddphi,
+                                 exact or exact_modes)
+                    for i in range(nm):
+                        Aw[c, j, i] = phi[i]
+                    if exact:
+                        for i in range(nm):
+                            Bw[c, j, i] = speed * dphi[i]
+                            Dw[c, j, i] = speed * speed * ddphi[i]
+                    if not exact_modes:
+                        continue
+                    for i in range(nm):
+                        dph1[c, j, i] = dphi[i]
+                    fa = f_last[k]
+                    df = 0.0
+                    if valid0[c, j]:
+                        for i in range(nm):
+                            phs[i] = ph0[c, j, i]
+                            dphs[i] = dph0[c, j, i]
+                        if FORCE_TREND:
+                            df = (f_last[k] - f_prev[k]) * h / h_last
+                    else:  # the wheel has just come onto the bridge
+                        x0 = min(max(speed * t_start - d[k], 0.0), length)
+                        _eval_shapes(x0, nm, sine_span, knots, tphi, tdphi, tddphi, phs, dphs, ddphi, True)
+                    fb = fa + df
+                    for i in range(nm):
+                        dp = phi[i] - phs[i]
+                        sa = hv * dphs[i] - dp
+                        sb = dp - hv * dphi[i]
+                        e0 = fa * sa - df * dp
+                        e1 = fa * (sb - 2.0 * sa) + fb * sa
+                        e2 = fa * (sa - sb) + fb * (sb - sa)
+                        cpoly[i, 1] += e0
+                        cpoly[i, 2] += e1 - e0
+                        cpoly[i, 3] += e2 - e1
+                        cpoly[i, 4] -= e2
+            if exact_modes:
+                for i in range(nm):
+                    cq, cv, ca = poly_response(i, omega, zeta, modal_masses, cpoly[i], h, h)
+                    U0[i] += cq
+                    V0[i] += cv
+                    A0[i] += ca
             for i in range(nm):
                 for j in range(nm):
                     sysm[i, j] = 0.0
@@ -415,28 +520,24 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
                 # wheel kinematics (predicted)
                 for j in range(nw):
                     k = comp_w[c, j]
-                    x = speed * t1 - d[k]
                     on = onI[c, j]
                     onw[c, j] = on
                     z = 0.0
                     zd = 0.0
                     zdd = 0.0
                     if on:
-                        _eval_shapes(x, nm, sine_span, knots, tphi, tdphi, tddphi, phi, dphi, ddphi, exact)
                         for i in range(nm):
-                            Aw[c, j, i] = phi[i]
-                            z += phi[i] * U0[i]
-                            zd += phi[i] * V0[i]
-                            zdd += phi[i] * A0[i]
-                            Z0[c, j, i] = phi[i] * s0[i]
-                            Z1[c, j, i] = phi[i] * s1[i]
-                            Z2[c, j, i] = phi[i] * s2[i]
+                            pw = Aw[c, j, i]
+                            z += pw * U0[i]
+                            zd += pw * V0[i]
+                            zdd += pw * A0[i]
+                            Z0[c, j, i] = pw * s0[i]
+                            Z1[c, j, i] = pw * s1[i]
+                            Z2[c, j, i] = pw * s2[i]
                         if exact:
                             for i in range(nm):
-                                bi = speed * dphi[i]
-                                di = speed * speed * ddphi[i]
-                                Bw[c, j, i] = bi
-                                Dw[c, j, i] = di
+                                bi = Bw[c, j, i]
+                                di = Dw[c, j, i]
                                 zd += bi * U0[i]
                                 zdd += 2.0 * bi * V0[i] + di * U0[i]
                                 Z1[c, j, i] += bi * s0[i]
@@ -504,8 +605,9 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
                 nt = comp_nt[c]
                 nw = comp_nw[c]
                 if not active[c]:
-                    if record:
-                        for j in range(nw):
+                    for j in range(nw):
+                        valid0[c, j] = False
+                        if record:
                             f_out[istep, comp_w[c, j]] = loads[comp_w[c, j]]
                     continue
                 for i in range(nt):
@@ -549,7 +651,7 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
                     zdw[j] = zd
                     zddw[j] = zdd
                 for j in range(nw):
-                    if not (record or onw[c, j]):
+                    if not (record or onw[c, j] or exact_modes):
                         continue
                     k = comp_w[c, j]
                     f = loads[k]
@@ -560,12 +662,24 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
                         f -= Ctw[c, i, j] * vt[c, i] + Ktw[c, i, j] * ut[c, i]
                     if record:
                         f_out[istep, k] = f
+                    f_prev2[k] = f_prev[k]
+                    f_prev[k] = f_last[k]
+                    f_last[k] = f
                     if onw[c, j]:
                         rr = f / loads[k]
+                        if exact_modes:
+                            n_on[k] += 1
+                            if n_on[k] >= 3:
+                                # extremum between the grid points: the parabola through the last three
+                                rr = min(rr, parabola_extremum(h_last, h, f_prev2[k], f_prev[k], f, -1.0) / loads[k])
+                                max_fp = max(max_fp, parabola_extremum(h_last, h, f_prev2[k], f_prev[k], f, 1.0)
+                                             / loads[k])
                         if rr < min_fp:
                             min_fp = rr
                             min_axle = k + 1
                         max_fp = max(max_fp, rr)
+                    else:
+                        n_on[k] = 0
             # bridge response at the output points (linear functionals of q, q'')
             if exact_modes:
                 # modal (q, q', q'', q''') at the read-out points inside the step (exact)
@@ -579,10 +693,15 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
                         else:
                             qq, qv, qa = state_at(i, omega, zeta, modal_masses, u_prev, v_prev, f0[i], rhsq[i], h,
                                                   k * hs)
+                            cq, cv, ca = poly_response(i, omega, zeta, modal_masses, cpoly[i], h, k * hs)
+                            qq += cq
+                            qv += cv
+                            qa += ca
+                        p1, _ = poly_derivs(cpoly[i], k / nsub)
                         rd[k, i, 0] = qq
                         rd[k, i, 1] = qv
                         rd[k, i, 2] = qa
-                        rd[k, i, 3] = ((rhsq[i] - f0[i]) / (h * modal_masses[i])
+                        rd[k, i, 3] = ((rhsq[i] - f0[i] + p1) / (h * modal_masses[i])
                                         - 2.0 * zeta[i] * omega[i] * qa - omega[i] * omega[i] * qv)
             for jo in range(n_out):
                 w = 0.0
@@ -633,7 +752,7 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
                         for r in range(nr):
                             if troots[2 * r + 1] < (1.0 - MARGIN) * cur:
                                 continue
-                            val = locate(out_mat[jo], omega, zeta, modal_masses, u_prev, v_prev, f0, rhsq, h,
+                            val = locate(out_mat[jo], omega, zeta, modal_masses, u_prev, v_prev, f0, rhsq, cpoly, h,
                                          (k - 1) * hs + troots[2 * r], (k - 1) * hs, k * hs, kind)
                             if kind == 0 and val > max_w:
                                 max_w = val
@@ -648,6 +767,18 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
                     i = tcols[c]
                     tw += twist_mat[jt, i] * uq[i]
                 max_tw = max(max_tw, abs(tw))
+            if exact_modes:
+                # this step's end is the next one's start
+                h_last = h
+                for c in range(nc):
+                    if not active[c]:
+                        continue
+                    for j in range(comp_nw[c]):
+                        if onI[c, j]:
+                            valid0[c, j] = True
+                            for i in range(nm):
+                                ph0[c, j, i] = Aw[c, j, i]
+                                dph0[c, j, i] = dph1[c, j, i]
             if keep_states:
                 for i in range(nm):
                     states[istep, i] = uq[i]

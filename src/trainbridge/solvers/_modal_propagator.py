@@ -17,8 +17,12 @@ coefficients (whose closed form cancels as ``(omega h)^-3``) come from the power
 unit impulse response ``g(t) = sum_n c_n t^n`` (``c_1 = 1``, ``c_{n+2} = -(2 zeta omega (n+1)
 c_{n+1} + omega^2 c_n) / ((n+2)(n+1))``): ``m a0 = sum c_n h^{n+1}/(n+2)``, ``m a1 = sum c_n
 h^{n+1}/((n+1)(n+2))``, ``m b0 = sum c_n h^n n/(n+1)``, ``m b1 = sum c_n h^n/(n+1)``. Exact for any ``omega h`` (no period elongation, no
-numerical damping); the only approximation is the linear forcing over the step. Checked in
-``tests/test_coupled_exact.py`` against the closed form of a ramp and the static limit.
+numerical damping); the only approximation is the forcing over the step. On top of the ramp, a
+mode also takes an in-step correction ``p(sigma) = sum_{n <= 4} p_n sigma^n`` (``sigma = s / h``)
+that vanishes at both ends (:func:`poly_response`: the part of the modal force ``sum_k F_k
+phi_i(x_k)`` that is not linear over the step, see :mod:`trainbridge.solvers._coupled_kernels`),
+so the end state stays affine in the end force. Checked in ``tests/test_coupled_exact.py``
+against DOP853 (a ramp, a quartic force), the static limit and the travelling-load solver.
 """
 
 from __future__ import annotations
@@ -136,6 +140,82 @@ def state_at(i, omega, zeta, mass, u, v, f0, f1, h, tau):
     return q, qd, ft / mass[i] - 2.0 * z * w * qd - w * w * q
 
 
+CORRECTION_DEGREE = 4
+"""Highest power of ``sigma = s / h`` in the in-step force correction (:func:`poly_response`)."""
+
+
+@njit(cache=True)
+def poly_response(i, omega, zeta, mass, p, h, tau):
+    """Exact ``(q, q', q'')`` at ``tau`` in ``[0, h]`` of mode ``i`` from rest under the force
+    ``p(sigma) = sum_n p[n] sigma^n``, ``sigma = s / h``, ``n <= 4`` [N].
+
+    For ``omega h`` at or above :data:`SERIES_BELOW`: the polynomial particular solution
+    ``q_p = sum a_n s^n`` (``k a_n = P_n - c (n+1) a_{n+1} - m (n+2)(n+1) a_{n+2}``,
+    ``P_n = p[n] / h^n``) plus the damped free vibration of ``(-a_0, -a_1)``. Below it, the
+    Duhamel integral term by term with the power series of the impulse response
+    (``int_0^tau (tau - s)^j s^n ds = tau^{j+n+1} j! n! / (j+n+1)!``), so that nothing cancels."""
+    w = omega[i]
+    z = zeta[i]
+    m = mass[i]
+    rho = tau / h
+    pt = 0.0  # p(rho)
+    for n in range(CORRECTION_DEGREE, -1, -1):
+        pt = pt * rho + p[n]
+    if tau <= 0.0:
+        return 0.0, 0.0, pt / m
+    if w * h >= SERIES_BELOW:
+        k = m * w * w
+        c = 2.0 * m * z * w
+        a4 = p[4] / (h ** 4 * k)
+        a3 = (p[3] / h ** 3 - 4.0 * c * a4) / k
+        a2 = (p[2] / (h * h) - 3.0 * c * a3 - 12.0 * m * a4) / k
+        a1 = (p[1] / h - 2.0 * c * a2 - 6.0 * m * a3) / k
+        a0 = (p[0] - c * a1 - 2.0 * m * a2) / k
+        qp = a0 + tau * (a1 + tau * (a2 + tau * (a3 + tau * a4)))
+        vp = a1 + tau * (2.0 * a2 + tau * (3.0 * a3 + tau * 4.0 * a4))
+        wd = w * math.sqrt(1.0 - z * z)
+        e = math.exp(-z * w * tau)
+        cs = math.cos(wd * tau)
+        sn = math.sin(wd * tau)
+        r = z * w / wd
+        q = qp - e * ((cs + r * sn) * a0 + sn / wd * a1)
+        qd = vp - e * (-w * w * sn / wd * a0 + (cs - r * sn) * a1)
+    else:
+        # T_j = c_j tau^j of g(t) = sum c_j t^j: T_1 = tau, T_j from the recurrence of the module docstring
+        q = 0.0
+        qd = 0.0
+        tm2 = 0.0
+        tm1 = tau
+        j = 1
+        while True:
+            # weights j! n! / (j+n+1)! (q) and j! n! / (j+n)! (q'), summed over n with p[n] rho^n
+            sq = 0.0
+            sv = 0.0
+            wq = 1.0 / (j + 1.0)
+            wv = 1.0
+            rn = 1.0
+            for n in range(CORRECTION_DEGREE + 1):
+                if n > 0:
+                    wq *= n / (j + n + 1.0)
+                    wv *= n / (j + n + 0.0)
+                    rn *= rho
+                sq += p[n] * rn * wq
+                sv += p[n] * rn * wv
+            q += tm1 * sq
+            qd += tm1 * sv
+            j += 1
+            if j >= 60:
+                break
+            t = -(2.0 * z * w * (j - 1) * tm1 * tau + w * w * tm2 * tau * tau) / (j * (j - 1.0))
+            tm2 = tm1
+            tm1 = t
+            if abs(t) <= 1e-18 * tau and abs(tm2) <= 1e-18 * tau:
+                break
+        q *= tau / m
+        qd /= m
+    return q, qd, pt / m - 2.0 * z * w * qd - w * w * q
+
+
 SUB_STEP_PHASE = 0.7
 """Largest ``omega_M h_sub`` [rad] of the highest mode over one read-out sub-interval (9 per
 period): the cubic Hermite estimate of an extremum is then within about ``0.7^4 / 384 = 6e-4``
@@ -179,14 +259,32 @@ def cubic_extrema(h, y0, m0, y1, m1, out):
 
 
 @njit(cache=True)
-def output_at(row, omega, zeta, mass, u, v, f0, f1, h, tau, kind):
+def poly_derivs(p, rho):
+    """``dp/dsigma`` and ``d2p/dsigma2`` of ``p(sigma) = sum_n p[n] sigma^n`` at ``rho``."""
+    d1 = 0.0
+    d2 = 0.0
+    for n in range(CORRECTION_DEGREE, 0, -1):
+        d1 = d1 * rho + n * p[n]
+    for n in range(CORRECTION_DEGREE, 1, -1):
+        d2 = d2 * rho + n * (n - 1) * p[n]
+    return d1, d2
+
+
+@njit(cache=True)
+def output_at(row, omega, zeta, mass, u, v, f0, f1, cpoly, h, tau, kind):
     """Output ``row . q`` (``kind`` 0) or ``row . q''`` (``kind`` 1) at ``tau`` into the step, exactly,
-    with its first two time derivatives (the force is linear in the step: ``f'' = 0``)."""
+    with its first two time derivatives, under the force ramp ``f0 -> f1`` plus the in-step
+    correction ``cpoly`` (:func:`poly_response`)."""
     y = 0.0
     d1 = 0.0
     d2 = 0.0
+    rho = tau / h
     for i in range(omega.size):
         q, qd, qa = state_at(i, omega, zeta, mass, u, v, f0[i], f1[i], h, tau)
+        cq, cv, ca = poly_response(i, omega, zeta, mass, cpoly[i], h, tau)
+        q += cq
+        qd += cv
+        qa += ca
         zw = 2.0 * zeta[i] * omega[i]
         w2 = omega[i] * omega[i]
         r = row[i]
@@ -195,19 +293,20 @@ def output_at(row, omega, zeta, mass, u, v, f0, f1, h, tau, kind):
             d1 += r * qd
             d2 += r * qa
         else:
-            jk = (f1[i] - f0[i]) / (h * mass[i]) - zw * qa - w2 * qd
+            p1, p2 = poly_derivs(cpoly[i], rho)
+            jk = ((f1[i] - f0[i]) + p1) / (h * mass[i]) - zw * qa - w2 * qd
             y += r * qa
             d1 += r * jk
-            d2 += r * (-zw * jk - w2 * qa)
+            d2 += r * (p2 / (h * h * mass[i]) - zw * jk - w2 * qa)
     return y, d1, d2
 
 
 @njit(cache=True)
-def locate(row, omega, zeta, mass, u, v, f0, f1, h, tau, lo, hi, kind):
+def locate(row, omega, zeta, mass, u, v, f0, f1, cpoly, h, tau, lo, hi, kind):
     """Largest ``|output|`` met by Newton iterations on its exact derivative from ``tau`` in ``[lo, hi]``."""
     best = 0.0
     for _ in range(NEWTON + 1):
-        y, d1, d2 = output_at(row, omega, zeta, mass, u, v, f0, f1, h, tau, kind)
+        y, d1, d2 = output_at(row, omega, zeta, mass, u, v, f0, f1, cpoly, h, tau, kind)
         best = max(best, abs(y))
         if d2 == 0.0:
             break
@@ -216,3 +315,4 @@ def locate(row, omega, zeta, mass, u, v, f0, f1, h, tau, lo, hi, kind):
         if abs(step) <= 1e-12 * h:
             break
     return best
+

@@ -36,17 +36,24 @@ Notes on the formulation:
 Integration
 -----------
 **Bridge modes: exact step** (default, :mod:`trainbridge.solvers._modal_propagator`). Over each
-step every damped mode is advanced exactly under a modal force linear over the step (particular
-solution of the ramp plus the damped free vibration), so no bridge frequency limits the step and
-no mode has a phase or amplitude error; the only approximation is the linear force over the step
-(second order, measured in ``docs/benchmarks.md``). The end state of mode ``i`` is affine in its
+step every damped mode is advanced exactly under its modal force (particular solution plus the
+damped free vibration), so no bridge frequency limits the step and no mode has a phase or
+amplitude error. The modal force ``sum_k F_k phi_i(x_k)`` is a ramp between its end values plus a
+known in-step correction: the shape along the travel of each wheel is the cubic Hermite of its
+values and slopes at both step ends (the axle travel over a step is not short against the shapes'
+wavelengths), the contact force linear with its change taken from the previous step; with
+constant forces this reproduces the travelling-load solution to 1e-7. What remains is second
+order in the step and comes from the vehicle: its Newmark step (the suspended masses) and the
+wheels' inertia on the deck, whose force is linear over the step while the highest mode
+oscillates (measured in ``docs/benchmarks.md``). The end state of mode ``i`` is affine in its
 end force ``f_i``; the contact forces at the end of the step are affine in ``f`` through the wheel
 kinematics and the condensed vehicle, so each step solves one M x M linear system for ``f``
 (permanent contact is linear). The maxima of ``|w|`` and ``|w''|`` are read also inside the steps,
 on the exact solution: each step is cut into read-out sub-intervals with ``omega_M h_sub <= 0.7``
 (``omega_M`` the highest mode), sampled there, and every cubic Hermite extremum of the values and
 their derivatives (velocity, jerk) within 1 % of the largest value so far is located by Newton
-iterations on the exact solution. The contact forces and car-body accelerations are read on the
+iterations on the exact solution. The contact-force ratios are read at the grid points and at the
+extremum of the parabola through each axle's last three samples; the car-body accelerations on the
 grid. ``_simulate``/``_sweep_rows`` with ``exact=False`` keep the previous bridge step below (a
 bridge with a damping ratio of 1 or more always uses it).
 
