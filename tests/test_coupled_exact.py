@@ -6,7 +6,9 @@ Independent references:
   pre-warped frequencies, its step following the highest bridge mode) at a quarter of its
   default step, over a small envelope: 1, 3 and 6 modes, a simply supported span and the two-span
   continuous deck of ``test_coupled_general``, SIM and DIM trains, several speeds;
-* second-order convergence as the exact step halves.
+* second-order convergence as the exact step halves;
+* constant contact forces: the travelling-load solver (exact modal recurrence), on the sine span
+  and on the two-span deck (axles crossing the interior support).
 """
 
 from __future__ import annotations
@@ -21,11 +23,20 @@ from test_coupled_general import TwoSpanDeck
 
 from trainbridge import Bridge
 from trainbridge.options import AnalysisOptions
+from trainbridge.solvers import _coupled_kernels as K
 from trainbridge.solvers import _modal_propagator as MP
 from trainbridge.solvers import coupled
 from trainbridge.trains.eurostar import eurostar_dim, eurostar_sim
+from trainbridge.trains.library import hslm_a
+from trainbridge.trains.sim import sim_train
 
 FIG1 = Bridge(span=25.0, mass_per_length=22000.0, frequency=6.0, damping=0.01, modes=1)
+
+
+def hslm_a1_sim():
+    """HSLM-A1 as SIM axles (the quarter car of ``benchmarks/bench_interaction.py``)."""
+    a1 = hslm_a(1)
+    return sim_train("hslm-a1", a1.positions, a1.loads, 1900.0, 1450.0, 2.0e6, 1.2e4)
 
 
 @pytest.mark.parametrize("wh", [1e-4, 0.05, 0.49, 0.51, 0.7, 3.0])
@@ -149,3 +160,90 @@ def test_simulate_row_reads_the_maxima_inside_steps():
     assert res.row()["max_acceleration"] == pytest.approx(row["max_acceleration"], rel=1e-12)
     assert row["max_acceleration"] >= np.abs(res.acceleration).max()
     assert row["max_displacement"] >= np.abs(res.displacement).max()
+
+
+@pytest.mark.parametrize("wh", [1e-3, 0.3, 0.49, 0.51, 1.0, 3.0, 20.0])
+def test_mode_under_a_quartic_force_is_exact(wh):
+    """In-step force correction: a mode from rest under p(s/h) = sum p_n (s/h)^n, n <= 4, against
+    DOP853 (power series below omega h = 0.5, particular polynomial above)."""
+    m, w, z = 3.0e5, 2 * math.pi * 6.0, 0.02
+    p = np.array([0.3e4, -1.1e5, 2.0e5, 0.7e5, -1.5e5])
+    h = wh / w
+    om, ze, ms = np.array([w]), np.array([z]), np.array([m])
+
+    def rhs(s, y):
+        return [y[1], np.polyval(p[::-1], s / h) / m - 2 * z * w * y[1] - w * w * y[0]]
+
+    sol = solve_ivp(rhs, (0, h), [0.0, 0.0], method="DOP853", rtol=1e-12, atol=1e-30, dense_output=True)
+    for tau in (0.37 * h, h):
+        q, qd, qa = MP.poly_response(0, om, ze, ms, p, h, tau)
+        qs, vs = sol.sol(tau)
+        assert q == pytest.approx(qs, rel=1e-9)
+        assert qd == pytest.approx(vs, rel=1e-9)
+        assert qa == pytest.approx(rhs(tau, [qs, vs])[1], rel=1e-9)
+
+
+def _constant_forces():
+    """SIM axles of HSLM-A1 whose contact forces stay at P (wheel, suspension and body nearly
+    massless and free): the passage is then the travelling-load problem."""
+    return sim_vehicle(np.asarray(hslm_a(1).positions)[:20], 170e3, 1e-6, 1.0, 1e-6, 1e-6)
+
+
+@pytest.mark.parametrize("deck,pos", [(FIG1.replace(modes=3), 0.5), (TwoSpanDeck(), 0.25)])
+def test_constant_forces_reproduce_the_travelling_load_closed_form(deck, pos):
+    """With constant contact forces the modal force is ``sum_k P_k phi_i(V t - d_k)``: the shape
+    along the travel is not linear over a step (its curvature, and the support crossings of the
+    two-span deck). The in-step correction (cubic Hermite of the shape from its values and slopes
+    at both step ends) makes the default step agree with the travelling-load solver (exact modal
+    recurrence) to 1e-6 (measured 1e-7; a force linear over the step was 4e-4 low on the sine
+    span's max acceleration)."""
+    from trainbridge.solvers import moving_loads
+
+    veh = _constant_forces()
+    for kmh in (300.0, 360.0, 415.0):
+        v = kmh / 3.6
+        ref = moving_loads.sweep_rows(deck, veh, [v], AnalysisOptions(position=pos))[0]
+        row = coupled.sweep_rows(deck, veh, [v], AnalysisOptions(position=pos))[0]
+        for key in ("max_acceleration", "max_displacement"):
+            assert row[key] == pytest.approx(ref[key], rel=1e-6), (kmh, key)
+
+
+def test_parabola_extremum():
+    """Vertex of the parabola through three unequally spaced samples; no vertex: the middle sample."""
+    f = lambda t: 2.0 + 3.0 * (t - 0.3) ** 2  # noqa: E731
+    assert K.parabola_extremum(1.0, 0.5, f(-1.0), f(0.0), f(0.5), -1.0) == pytest.approx(2.0, rel=1e-14)
+    assert K.parabola_extremum(1.0, 0.5, -f(-1.0), -f(0.0), -f(0.5), 1.0) == pytest.approx(-2.0, rel=1e-14)
+    assert K.parabola_extremum(1.0, 0.5, f(-1.0), f(0.0), f(0.5), 1.0) == f(0.0)  # a minimum, not a maximum
+    g = lambda t: 1.0 + t  # noqa: E731
+    assert K.parabola_extremum(0.4, 0.7, g(-0.4), g(0.0), g(0.7), -1.0) == g(0.0)
+
+
+def test_min_contact_force_ratio_is_located_between_steps():
+    """min F/P of the default step against the Newmark bridge step at 1/8 of its default step
+    (grid samples every ~0.08 ms): never above it by more than 2e-5 (read only at the steps it
+    was up to 1.3e-4 above), and never far below it."""
+    deck, veh = TwoSpanDeck(), hslm_a1_sim()
+    for kmh in (360.0, 489.0):
+        v = kmh / 3.6
+        h_n = coupled.default_time_step(deck, veh, v, exact=False)
+        ref = coupled._sweep_rows(deck, veh, [v], AnalysisOptions(time_step=h_n / 8, position=0.25), exact=False)[0]
+        row = coupled.sweep_rows(deck, veh, [v], AnalysisOptions(position=0.25))[0]
+        err = row["min_contact_force_ratio"] - ref["min_contact_force_ratio"]
+        assert -2e-4 < err < 2e-5, kmh
+
+
+def test_two_span_deck_converges_at_second_order_to_the_newmark_reference():
+    """Two-span deck, HSLM-A1 SIM at 360 km/h (the largest error of the envelope, near the
+    resonance of the first mode with the suspension): max acceleration against the Newmark bridge
+    step at 1/8 of its default step falls by about 4 per halving of the exact step (measured
+    +3.0e-3, +7.8e-4, +2.0e-4: above the reference, from the vehicle's Newmark step)."""
+    deck, veh, v = TwoSpanDeck(), hslm_a1_sim(), 360 / 3.6
+    h_n = coupled.default_time_step(deck, veh, v, exact=False)
+    ref = coupled._sweep_rows(deck, veh, [v], AnalysisOptions(time_step=h_n / 8, position=0.25), exact=False)[0]
+    h0 = coupled.default_time_step(deck, veh, v)
+    errs = []
+    for f in (1.0, 0.5, 0.25):
+        r = coupled.sweep_rows(deck, veh, [v], AnalysisOptions(time_step=h0 * f, position=0.25))[0]
+        errs.append(r["max_acceleration"] / ref["max_acceleration"] - 1)
+    assert errs[0] / errs[1] > 3.0 and errs[1] / errs[2] > 3.0
+    assert abs(errs[0]) < 5e-3 and abs(errs[2]) < 4e-4

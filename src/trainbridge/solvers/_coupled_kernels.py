@@ -485,7 +485,8 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
                             dphs[i] = dph0[c, j, i]
                         if FORCE_TREND:
                             df = (f_last[k] - f_prev[k]) * h / h_last
-                    else:  # the wheel has just come onto the bridge
+                    else:  # the wheel has just come onto the bridge (its last force: from its last passage
+                        # on the bridge, or P; it multiplies a shape change of order (h V)^2 phi'' only)
                         x0 = min(max(speed * t_start - d[k], 0.0), length)
                         _eval_shapes(x0, nm, sine_span, knots, tphi, tdphi, tddphi, phs, dphs, ddphi, True)
                     fb = fa + df
@@ -651,7 +652,7 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
                     zdw[j] = zd
                     zddw[j] = zdd
                 for j in range(nw):
-                    if not (record or onw[c, j] or exact_modes):
+                    if not (record or onw[c, j]):
                         continue
                     k = comp_w[c, j]
                     f = loads[k]
@@ -662,10 +663,10 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
                         f -= Ctw[c, i, j] * vt[c, i] + Ktw[c, i, j] * ut[c, i]
                     if record:
                         f_out[istep, k] = f
-                    f_prev2[k] = f_prev[k]
-                    f_prev[k] = f_last[k]
-                    f_last[k] = f
                     if onw[c, j]:
+                        f_prev2[k] = f_prev[k]
+                        f_prev[k] = f_last[k]
+                        f_last[k] = f
                         rr = f / loads[k]
                         if exact_modes:
                             n_on[k] += 1
