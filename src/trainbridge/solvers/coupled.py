@@ -412,9 +412,13 @@ def _simulate(bridge, vehicle, speed, options, keep_states, exact=None):
         span=float(bridge.length),
         contact_forces=f_out,
     )
-    result.extra.update(
-        {"min_contact_force_ratio_filtered": result.min_contact_force_ratio, "lift_off_duration": 0.0}
-    )
+    min_fp = result.min_contact_force_ratio
+    if exact:
+        # the contact-force ratios are also read between the grid points (as in the sweep rows)
+        min_fp = float(summary[2])
+        result.extra.update({"min_contact_force_ratio": min_fp, "max_contact_force_ratio": float(summary[3]),
+                             "min_contact_force_axle": int(summary[4])})
+    result.extra.update({"min_contact_force_ratio_filtered": min_fp, "lift_off_duration": 0.0})
     if _has_carbodies(vehicle):
         result.extra["max_carbody_acceleration"] = float(summary[6])
     positions = output_positions(options)
