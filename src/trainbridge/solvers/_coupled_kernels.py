@@ -314,6 +314,10 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
         h_max = max(h_max, steps[iv])
     nsub = 1
     rd = np.zeros((int(math.ceil(om_max * h_max / SUB_STEP_PHASE)) + 2, nm, 4))
+    # responses (q, q') from rest to the unit forces sigma^n, n = 1..4, at the read-out points of
+    # a step (index nsub: the step end), per step size
+    cresp = np.zeros((rd.shape[0], nm, 5, 2))
+    unit = np.zeros(5)
     onw = np.zeros((nc, nwm), dtype=np.bool_)
     kin = np.zeros((nc, nwm), dtype=np.bool_)
     zp = np.zeros((nc, nwm))
@@ -376,6 +380,14 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
         if exact_modes:
             step_coefficients(omega, zeta, modal_masses, h, coef)
             nsub = max(1, int(math.ceil(om_max * h / SUB_STEP_PHASE)))
+            for n in range(1, 5):
+                unit[n] = 1.0
+                for k in range(1, nsub + 1):
+                    for i in range(nm):
+                        cq, cv, _ = poly_response(i, omega, zeta, modal_masses, unit, h, k * h / nsub)
+                        cresp[k, i, n, 0] = cq
+                        cresp[k, i, n, 1] = cv
+                unit[n] = 0.0
         else:
             # pre-warped bridge frequencies: the trapezoidal rule then oscillates at exactly omega_i
             prewarp(omega, h, omw)
@@ -503,10 +515,15 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
                         cpoly[i, 4] -= e2
             if exact_modes:
                 for i in range(nm):
-                    cq, cv, ca = poly_response(i, omega, zeta, modal_masses, cpoly[i], h, h)
+                    cq = 0.0
+                    cv = 0.0
+                    for n in range(1, 5):
+                        cq += cpoly[i, n] * cresp[nsub, i, n, 0]
+                        cv += cpoly[i, n] * cresp[nsub, i, n, 1]
+                    # the correction vanishes at the step end: q'' = -2 zeta omega q' - omega^2 q
                     U0[i] += cq
                     V0[i] += cv
-                    A0[i] += ca
+                    A0[i] -= 2.0 * zeta[i] * omega[i] * cv + omega[i] * omega[i] * cq
             for i in range(nm):
                 for j in range(nm):
                     sysm[i, j] = 0.0
@@ -694,10 +711,17 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
                         else:
                             qq, qv, qa = state_at(i, omega, zeta, modal_masses, u_prev, v_prev, f0[i], rhsq[i], h,
                                                   k * hs)
-                            cq, cv, ca = poly_response(i, omega, zeta, modal_masses, cpoly[i], h, k * hs)
+                            cq = 0.0
+                            cv = 0.0
+                            pt = 0.0
+                            rho = k / nsub
+                            for n in range(4, 0, -1):
+                                cq += cpoly[i, n] * cresp[k, i, n, 0]
+                                cv += cpoly[i, n] * cresp[k, i, n, 1]
+                                pt = (pt + cpoly[i, n]) * rho
                             qq += cq
                             qv += cv
-                            qa += ca
+                            qa += pt / modal_masses[i] - 2.0 * zeta[i] * omega[i] * cv - omega[i] * omega[i] * cq
                         p1, _ = poly_derivs(cpoly[i], k / nsub)
                         rd[k, i, 0] = qq
                         rd[k, i, 1] = qv
