@@ -220,8 +220,9 @@ def test_parabola_extremum():
 
 def test_min_contact_force_ratio_is_located_between_steps():
     """min F/P of the default step against the Newmark bridge step at 1/8 of its default step
-    (grid samples every ~0.08 ms): never above it by more than 2e-5 (read only at the steps it
-    was up to 1.3e-4 above), and never far below it."""
+    (grid samples every ~0.08 ms), HSLM-A1 SIM on the two-span deck: not above it by more than
+    2e-5 (measured 1.7e-5 and 1.4e-6; read only at the steps it was up to 1.3e-4 above on the
+    envelope of docs/benchmarks.md), and never far below it."""
     deck, veh = TwoSpanDeck(), hslm_a1_sim()
     for kmh in (360.0, 489.0):
         v = kmh / 3.6
@@ -233,11 +234,15 @@ def test_min_contact_force_ratio_is_located_between_steps():
 
 
 def test_two_span_deck_converges_at_second_order_to_the_newmark_reference():
-    """Two-span deck, HSLM-A1 SIM at 360 km/h (the largest error of the envelope, near the
-    resonance of the first mode with the suspension): max acceleration against the Newmark bridge
-    step at 1/8 of its default step falls by about 4 per halving of the exact step (measured
-    +3.0e-3, +7.8e-4, +2.0e-4: above the reference, from the vehicle's Newmark step)."""
-    deck, veh, v = TwoSpanDeck(), hslm_a1_sim(), 360 / 3.6
+    """Two-span deck of docs/benchmarks.md (``ContinuousBeam``), HSLM-A1 SIM at 360 km/h (the
+    largest error of its envelope, the suspension near resonance with the first mode): max
+    acceleration against the Newmark bridge step at 1/8 of its default step falls by about 4 per
+    halving of the exact step (measured +3.0e-3, +7.8e-4, +2.0e-4: above the reference, from the
+    vehicle's Newmark step)."""
+    from trainbridge.structures import ContinuousBeam
+
+    deck = ContinuousBeam([20.0, 20.0], 15000.0, 3.0e10, damping=0.02, modes=3)
+    veh, v = hslm_a1_sim(), 360 / 3.6
     h_n = coupled.default_time_step(deck, veh, v, exact=False)
     ref = coupled._sweep_rows(deck, veh, [v], AnalysisOptions(time_step=h_n / 8, position=0.25), exact=False)[0]
     h0 = coupled.default_time_step(deck, veh, v)
@@ -246,4 +251,4 @@ def test_two_span_deck_converges_at_second_order_to_the_newmark_reference():
         r = coupled.sweep_rows(deck, veh, [v], AnalysisOptions(time_step=h0 * f, position=0.25))[0]
         errs.append(r["max_acceleration"] / ref["max_acceleration"] - 1)
     assert errs[0] / errs[1] > 3.0 and errs[1] / errs[2] > 3.0
-    assert abs(errs[0]) < 5e-3 and abs(errs[2]) < 4e-4
+    assert 0.0 < errs[2] < errs[1] < errs[0] < 5e-3 and errs[2] < 4e-4
