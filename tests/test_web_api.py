@@ -280,7 +280,8 @@ def test_job_progress_store_csv_and_history(server, tmp_path):
         r for k, col in enumerate(ratios) for t, r in zip(h["time"], col)
         if -1e-9 <= v * t - h["axle_positions"][k] <= span + 1e-9
     ]
-    assert min(on_deck) == pytest.approx(row["min_contact_force_ratio"], rel=1e-12)
+    # the row's minimum is also located between the grid points (exact modal step): at or below
+    assert row["min_contact_force_ratio"] <= min(on_deck) <= row["min_contact_force_ratio"] + 1e-4
     status, _, raw = server.get(f"/api/jobs/{job['id']}/history.csv?train=eurostar&speed_kmh=250")
     lines = raw.decode().splitlines()
     assert lines[0].startswith("time_s,displacement_m,acceleration_m_s2,contact_force_ratio_axle_1")
