@@ -108,6 +108,37 @@ def _forcing_ends(t0, t1, speed, positions, loads, first, seg_a, seg_b, seg_dx, 
 
 
 @njit(cache=True)
+def _ends(at_event, t0, t1, speed, positions, loads, first, seg_a, seg_b, seg_dx, seg_n, seg_off,
+          tab_phi, tab_dphi, f0, fd0, f1, fd1):
+    """:func:`_forcing_ends`, reusing the previous interval's end values as this start's where
+    ``t0`` is no event (the same axles on the same segments at the same instant: the same
+    numbers); at an event the one-sided values differ and both ends are evaluated."""
+    if at_event:
+        return _forcing_ends(t0, t1, speed, positions, loads, first, seg_a, seg_b, seg_dx, seg_n,
+                             seg_off, tab_phi, tab_dphi, f0, fd0, f1, fd1)
+    length = seg_b[seg_b.size - 1]
+    for i in range(f0.size):
+        f0[i] = f1[i]
+        fd0[i] = fd1[i]
+        f1[i] = 0.0
+        fd1[i] = 0.0
+    tm = 0.5 * (t0 + t1)
+    while first < positions.size and speed * tm - positions[first] > length:
+        first += 1
+    k = first
+    while k < positions.size:
+        xm = speed * tm - positions[k]
+        if xm < seg_a[0]:
+            break
+        s = _segment_of(xm, seg_a, seg_b)
+        if s >= 0:
+            _add_axle(speed * t1 - positions[k], s, loads[k], speed, seg_a, seg_dx, seg_n,
+                      seg_off, tab_phi, tab_dphi, f1, fd1)
+        k += 1
+    return first
+
+
+@njit(cache=True)
 def _poly_coefficients(h, f0, fd0, f1, fd1, w, z, cf, pp):
     """Cubic Hermite forcing ``cf[i, 0:4]`` on ``[0, h]`` and its particular solution ``pp[i, 0:4]``."""
     for i in range(w.size):
@@ -344,14 +375,16 @@ def general_passage(speed, positions, loads, omegas, zetas, R, n_out, seg_a, seg
         while tc < t1g:
             # events closer than tiny to the interval's ends are taken at them: a sliver of an
             # interval would put h ~ 1e-17 into the Hermite coefficients (cancellation)
+            at_event = tc == 0.0
             while ie < ev.size and ev[ie] <= tc + tiny:
                 ie += 1
+                at_event = True
             t1 = t1g
             if ie < ev.size and ev[ie] < t1g - tiny:
                 t1 = ev[ie]
             h = t1 - tc
-            first = _forcing_ends(tc, t1, speed, positions, loads, first, seg_a, seg_b, seg_dx,
-                                  seg_n, seg_off, tab_phi, tab_dphi, f0, fd0, f1, fd1)
+            first = _ends(at_event, tc, t1, speed, positions, loads, first, seg_a, seg_b, seg_dx,
+                          seg_n, seg_off, tab_phi, tab_dphi, f0, fd0, f1, fd1)
             _poly_coefficients(h, f0, fd0, f1, fd1, w, z, cf, pp)
             # modal derivatives at the start (right-hand limits) and at the end (left-hand limits)
             for i in range(M):
