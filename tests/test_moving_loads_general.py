@@ -316,3 +316,48 @@ def test_coincident_axles_equal_one_axle_of_their_summed_load(offset, split):
         d2, c2 = ml.sweep_maxima(s, two, [V, 80.0], x)
         np.testing.assert_allclose(d2, d1, rtol=1e-10)
         np.testing.assert_allclose(c2, c1, rtol=1e-10)
+
+
+def test_interval_bound_holds_over_the_exact_solution_inside_the_interval():
+    """The split grid's bound of a row over an interval (low modes: Hermite bound plus
+    interpolation error; high modes: free-vibration amplitude plus the particular cubic's bound)
+    is at least every value of the exact in-interval solution sampled 4001 times, for values and
+    accelerations, and not vacuous (within 50x of the largest sample, random states and forcing)."""
+    k = ml._get_general_kernels()
+    s = TwoSpans(15.0, 12000.0, 1.2e10, 5, 0.02)
+    w, z = s.omegas.astype(float), s.dampings.astype(float)
+    wd = w * np.sqrt(1 - z**2)
+    M = w.size
+    low = w <= 2.0 * w.min()
+    assert low.sum() >= 1 and (~low).sum() >= 2
+    R = np.ascontiguousarray(s.shapes(np.array([4.0, 11.0, 22.0])))
+    rng = np.random.default_rng(3)
+    for h in (0.5 / s.frequencies[-1], 2.0 / s.frequencies[-1], 0.1 / s.frequencies[0]):
+        for _ in range(20):
+            scale = 1e-3 * w**2
+            q0, qd0 = rng.normal(size=M) * 1e-3, rng.normal(size=M) * 1e-3 * w
+            f0, f1 = rng.normal(size=M) * scale, rng.normal(size=M) * scale
+            fd0, fd1 = rng.normal(size=M) * scale / h, rng.normal(size=M) * scale / h
+            cf, pp = np.zeros((M, 4)), np.zeros((M, 4))
+            k._poly_coefficients(h, f0, fd0, f1, fd1, w, z, cf, pp)
+            A0, A1 = np.zeros((M, 5)), np.zeros((M, 5))
+            k._derivatives(q0, qd0, f0, fd0, cf, w, z, A0)
+            taus = np.linspace(0.0, h, 4001)
+            Q = np.zeros((taus.size, M))
+            QA = np.zeros((taus.size, M))
+            for j, tau in enumerate(taus):
+                for i in range(M):
+                    q, qd, f, _, _ = k._poly_state(q0, qd0, w, z, wd, cf, pp, tau, np.zeros((M, 4)), 2, i)
+                    Q[j, i], QA[j, i] = q, f - 2 * z[i] * w[i] * qd - w[i] ** 2 * q
+            # the end derivatives the kernel forms (q''' and q'''' from the ODE)
+            A1[:, 0], A1[:, 2] = Q[-1], QA[-1]
+            for i in range(M):
+                _, qd, _, fd, _ = k._poly_state(q0, qd0, w, z, wd, cf, pp, h, np.zeros((M, 4)), 2, i)
+                A1[i, 1] = qd
+                A1[i, 3] = fd - 2 * z[i] * w[i] * QA[-1, i] - w[i] ** 2 * qd
+            bnd = np.zeros(3)
+            k._interval_bound(h, q0, qd0, pp, A0, A1, R, R.shape[0], low, w, z, wd, np.zeros((M, 2)), bnd)
+            top = np.abs(Q @ R.T).max(), np.abs(QA @ R.T).max()
+            for kind in (0, 1):
+                assert top[kind] <= bnd[kind], (h, kind, top[kind], bnd[kind])
+                assert bnd[kind] <= 50.0 * top[kind], (h, kind, top[kind], bnd[kind])
