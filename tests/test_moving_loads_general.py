@@ -361,3 +361,27 @@ def test_interval_bound_holds_over_the_exact_solution_inside_the_interval():
             for kind in (0, 1):
                 assert top[kind] <= bnd[kind], (h, kind, top[kind], bnd[kind])
                 assert bnd[kind] <= 50.0 * top[kind], (h, kind, top[kind], bnd[kind])
+
+
+@pytest.mark.slow
+def test_split_grid_at_ten_modes_keeps_the_maxima_of_the_exact_solution():
+    """10 sine modes through the general path at speeds where the coarse grid applies (the
+    forcing's and mode 1's step at least twice the highest mode's): maxima within 5e-6 below and
+    5e-4 above the closed form sampled every 20 us around each peak (HSLM-A1 and A10)."""
+    k = ml._get_general_kernels()
+    b = Bridge(span=25.0, mass_per_length=22000.0, frequency=6.0, damping=0.01, modes=10)
+    g = SineShapes(b)
+    v = np.array([100.0, 140.0, 180.0]) / 3.6
+    keep = ml._active(g.shapes(np.array([12.5])))
+    table = ml.shape_table(g, keep)
+    f = g.frequencies[keep]
+    for V in v:  # the split applies at these speeds
+        h_c = min(k._COARSE_FORCING * table.step_length / V, 1 / (6 * f[f <= 2 * f[0]].max()))
+        assert h_c >= k._SPLIT * min(table.step_length / V, 1 / (6 * f.max()))
+    for n in (1, 10):
+        tr = hslm_a(n)
+        dg, ag = ml.sweep_maxima(g, tr, v)
+        for j, V in enumerate(v):
+            d_ref, a_ref = _windowed_exact_maxima(b, tr, V)
+            assert -5e-6 <= dg[j] / d_ref - 1 <= 5e-4
+            assert -5e-6 <= ag[j] / a_ref - 1 <= 5e-4
