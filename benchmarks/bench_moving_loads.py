@@ -7,7 +7,8 @@ trains, 100-420 km/h. Every ratio is measured in the same process:
   sines given as plain numpy functions, ``sine_span`` None) and of the previous fast path
   (commit 720383b, read from git) against the closed form sampled every 20 us around every
   candidate peak of a 16-per-period scan, over whole envelopes (``--every 1``) for 1, 3, 10 modes;
-* cost in modes: CPU time per passage of the new and the old path for 1, 3, 10, 25 modes;
+* cost in modes: CPU time per passage of the new and the old path for 1, 3, 10, 25 modes, and
+  of the general path before its coarse grid (commit c571fce, read from git);
 * threads: wall time of 25- and 321-speed sweeps on one thread, on all threads, and as chosen;
 * any structure: a two-span deck (2 x 15 m, exact Euler-Bernoulli modes, 4 modes) against
   scipy ``solve_ivp`` (DOP853, rtol 1e-11) on the same modal equations: time and maxima.
@@ -38,6 +39,8 @@ from _modal_reference import modal_ivp  # noqa: E402
 from test_moving_loads_general import SineShapes, TwoSpans  # noqa: E402
 
 OLD_COMMIT = "720383b"
+OLD_GENERAL_COMMIT = "c571fce"
+"""The general path before its coarse grid (every sample on the highest mode's grid)."""
 
 
 def old_kernels():
@@ -55,6 +58,42 @@ def old_kernels():
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     return mod
+
+
+def old_general_kernels():
+    """The general path at :data:`OLD_GENERAL_COMMIT`, compiled from git (None when unavailable)."""
+    try:
+        src = subprocess.run(
+            ["git", "-C", HERE, "show",
+             f"{OLD_GENERAL_COMMIT}:src/trainbridge/solvers/_general_load_kernels.py"],
+            capture_output=True, check=True, text=True).stdout
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    src = src.replace("from ._extrema_kernels", "from trainbridge.solvers._extrema_kernels")
+    src = src.replace("cache=True", "cache=False")
+    path = os.path.join(tempfile.mkdtemp(), "old_general_load_kernels.py")
+    with open(path, "w") as fh:
+        fh.write(src)
+    spec = importlib.util.spec_from_file_location("old_general_load_kernels", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def general_sweep_with(kernels, structure, train, speeds):
+    """``sweep_maxima`` of the general path run by the kernel module ``kernels`` (max |w|, |w''|)."""
+    rows = ml._output_shape(structure, None)[None, :]
+    keep = ml._active(rows)
+    table = ml.shape_table(structure, keep)
+    omegas = np.ascontiguousarray(np.asarray(structure.omegas, float)[keep])
+    out = np.zeros((speeds.size, 5))
+    kernels.general_sweep_serial(
+        np.ascontiguousarray(speeds, float), np.ascontiguousarray(train.positions, float),
+        np.ascontiguousarray(train.loads, float), omegas,
+        np.ascontiguousarray(np.asarray(structure.dampings, float)[keep]),
+        np.ascontiguousarray(rows[:, keep]), 1, *table.arrays(), 2.0 / structure.first_frequency,
+        table.step_length, float(omegas.max() / (2 * math.pi)), 6, out)
+    return out[:, 0], out[:, 1]
 
 
 def old_sweep(old, bridge, train, speeds):
@@ -87,7 +126,7 @@ def fig1(modes):
     return Bridge(span=25.0, mass_per_length=22000.0, frequency=6.0, damping=0.01, modes=modes)
 
 
-def accuracy(args, old):
+def accuracy(args, old, old_general=None):
     print("\n## accuracy of the maxima against the closed form sampled every 20 us around each peak")
     print(f"10 HSLM-A trains x 100-420 km/h every {args.every:g} km/h, midspan; relative error "
           "(got/exact - 1): most negative / most positive")
@@ -103,6 +142,9 @@ def accuracy(args, old):
                  "general path (numpy sines)": lambda tr: ml.sweep_maxima(g, tr, v)}
         if old is not None:
             paths[f"previous fast path ({OLD_COMMIT})"] = lambda tr: old_sweep(old, b, tr, v)
+        if old_general is not None:
+            paths[f"previous general path ({OLD_GENERAL_COMMIT})"] = (
+                lambda tr: general_sweep_with(old_general, g, tr, v))
         for name, run in paths.items():
             got = np.array([np.array(run(hslm_a(n))).T for n in range(1, 11)])
             err = got / ref - 1.0
@@ -111,13 +153,15 @@ def accuracy(args, old):
         sys.stdout.flush()
 
 
-def cost_in_modes(old):
+def cost_in_modes(old, old_general=None, every=10.0):
     import numba
 
-    print("\n## cost in modes (one thread, CPU time per passage; 10 HSLM-A x 100-420 km/h every 10 km/h, midspan)")
-    print("| modes | steps per passage (mean) | new sine path | general path | previous path | new/previous |")
-    print("|---|---|---|---|---|---|")
-    v = np.arange(100.0, 420.1, 10.0) / 3.6
+    print("\n## cost in modes (one thread, CPU time per passage; 10 HSLM-A x 100-420 km/h every "
+          f"{every:g} km/h, midspan)")
+    print("| modes | steps per passage (mean) | new sine path | general path | previous general path "
+          f"({OLD_GENERAL_COMMIT}) | general/previous general | previous path | new/previous |")
+    print("|---|---|---|---|---|---|---|---|")
+    v = np.arange(100.0, 420.1, every) / 3.6
     trains = [hslm_a(n) for n in range(1, 11)]
     k = ml._get_kernels()
     available = numba.get_num_threads()
@@ -134,6 +178,8 @@ def cost_in_modes(old):
                 "general": lambda tr: ml.sweep_maxima(g, tr, v)}
         if old is not None:
             runs["old"] = lambda tr: old_sweep(old, b, tr, v)
+        if old_general is not None:
+            runs["old general"] = lambda tr: general_sweep_with(old_general, g, tr, v)
         times = {}
         for name, run in runs.items():
             run(trains[0])  # compile / load the cache
@@ -142,8 +188,9 @@ def cost_in_modes(old):
                 run(tr)
             times[name] = (time.process_time() - t0) / (len(trains) * v.size)
         o = times.get("old", math.nan)
+        og = times.get("old general", math.nan)
         print(f"| {M} | {steps:.0f} | {1e3 * times['new']:.3f} ms | {1e3 * times['general']:.3f} ms | "
-              f"{1e3 * o:.3f} ms | {times['new'] / o:.2f} |")
+              f"{1e3 * og:.3f} ms | {times['general'] / og:.2f} | {1e3 * o:.3f} ms | {times['new'] / o:.2f} |")
         sys.stdout.flush()
     numba.set_num_threads(available)
 
@@ -212,18 +259,22 @@ def main():
     ap.add_argument("--modes", type=int, nargs="+", default=[1, 3, 10])
     ap.add_argument("--skip-accuracy", action="store_true")
     ap.add_argument("--only", choices=("cost", "accuracy"), help="run one part only")
+    ap.add_argument("--cost-every", type=float, default=10.0, help="km/h between speeds of the cost part")
     args = ap.parse_args()
     print(f"machine: {os.cpu_count()} cores; load average {os.getloadavg()[0]:.2f}")
     old = old_kernels()
     if old is None:
         print(f"(previous path {OLD_COMMIT} not available from git: its columns are left out)")
+    old_general = old_general_kernels()
+    if old_general is None:
+        print(f"(previous general path {OLD_GENERAL_COMMIT} not available from git: its columns are left out)")
     if args.only != "accuracy":
-        cost_in_modes(old)
+        cost_in_modes(old, old_general, args.cost_every)
     if args.only is None:
         threads()
         any_structure()
     if not args.skip_accuracy and args.only != "cost":
-        accuracy(args, old)
+        accuracy(args, old, old_general)
 
 
 if __name__ == "__main__":
