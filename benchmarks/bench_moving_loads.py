@@ -9,7 +9,8 @@ trains, 100-420 km/h. Every ratio is measured in the same process:
   candidate peak of a 16-per-period scan and at the axle events there, over whole envelopes
   (``--every 1``) for 1, 3, 10 modes;
 * cost in modes: CPU time per passage of the sine path, of the one-pass exact-maxima kernel
-  (6f512ae) and of the previous path for 1, 3, 10, 25 modes;
+  (6f512ae) and of the previous path for 1, 3, 10, 25 modes, and of the general path before its
+  coarse grid (c571fce);
 * torsion: the deck twist's cost (2 bending + 2 torsion modes against four bending modes);
 * threads: wall time of 25- and 321-speed sweeps on one thread, on all threads, and as chosen;
 * any structure: a two-span deck (2 x 15 m, exact Euler-Bernoulli modes, 4 modes) against
@@ -42,6 +43,8 @@ from test_moving_loads_general import SineShapes, TwoSpans  # noqa: E402
 
 OLD_COMMIT = "720383b"
 """The fast path the issue measured (maxima read on the grid, biased low)."""
+OLD_GENERAL_COMMIT = "c571fce"
+"""The general path before its coarse grid (every sample on the highest mode's grid)."""
 ONE_PASS_COMMIT = "6f512ae"
 """The exact-maxima kernel read in one pass (candidates within a margin of the estimates)."""
 
@@ -61,6 +64,42 @@ def old_kernels(commit=OLD_COMMIT):
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     return mod
+
+
+def old_general_kernels():
+    """The general path at :data:`OLD_GENERAL_COMMIT`, compiled from git (None when unavailable)."""
+    try:
+        src = subprocess.run(
+            ["git", "-C", HERE, "show",
+             f"{OLD_GENERAL_COMMIT}:src/trainbridge/solvers/_general_load_kernels.py"],
+            capture_output=True, check=True, text=True).stdout
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    src = src.replace("from ._extrema_kernels", "from trainbridge.solvers._extrema_kernels")
+    src = src.replace("cache=True", "cache=False")
+    path = os.path.join(tempfile.mkdtemp(), "old_general_load_kernels.py")
+    with open(path, "w") as fh:
+        fh.write(src)
+    spec = importlib.util.spec_from_file_location("old_general_load_kernels", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def general_sweep_with(kernels, structure, train, speeds):
+    """``sweep_maxima`` of the general path run by the kernel module ``kernels`` (max |w|, |w''|)."""
+    rows = ml._output_shape(structure, None)[None, :]
+    keep = ml._active(rows)
+    table = ml.shape_table(structure, keep)
+    omegas = np.ascontiguousarray(np.asarray(structure.omegas, float)[keep])
+    out = np.zeros((speeds.size, 5))
+    kernels.general_sweep_serial(
+        np.ascontiguousarray(speeds, float), np.ascontiguousarray(train.positions, float),
+        np.ascontiguousarray(train.loads, float), omegas,
+        np.ascontiguousarray(np.asarray(structure.dampings, float)[keep]),
+        np.ascontiguousarray(rows[:, keep]), 1, *table.arrays(), 2.0 / structure.first_frequency,
+        table.step_length, float(omegas.max() / (2 * math.pi)), 6, out)
+    return out[:, 0], out[:, 1]
 
 
 def old_sweep(old, bridge, train, speeds):
@@ -98,7 +137,7 @@ def fig1(modes):
     return Bridge(span=25.0, mass_per_length=22000.0, frequency=6.0, damping=0.01, modes=modes)
 
 
-def accuracy(args, old):
+def accuracy(args, old, old_general=None):
     print("\n## accuracy of the maxima against the closed form sampled every 20 us around each peak")
     print(f"10 HSLM-A trains x 100-420 km/h every {args.every:g} km/h, midspan; relative error "
           "(got/exact - 1): most negative / most positive")
@@ -114,6 +153,9 @@ def accuracy(args, old):
                  "general path (numpy sines)": lambda tr: ml.sweep_maxima(g, tr, v)}
         if old is not None:
             paths[f"previous fast path ({OLD_COMMIT})"] = lambda tr: old_sweep(old, b, tr, v)
+        if old_general is not None:
+            paths[f"previous general path ({OLD_GENERAL_COMMIT})"] = (
+                lambda tr: general_sweep_with(old_general, g, tr, v))
         for name, run in paths.items():
             got = np.array([np.array(run(hslm_a(n))).T for n in range(1, 11)])
             err = got / ref - 1.0
@@ -122,15 +164,16 @@ def accuracy(args, old):
         sys.stdout.flush()
 
 
-def cost_in_modes(old, one_pass):
+def cost_in_modes(old, one_pass, old_general=None, every=10.0):
     import numba
 
     print("\n## cost in modes (one thread, CPU time per passage, best of 3 interleaved; 10 HSLM-A x "
-          "100-420 km/h every 10 km/h, midspan)")
+          f"100-420 km/h every {every:g} km/h, midspan)")
     print(f"| modes | fine steps per passage (mean) | sine path | one-pass kernel ({ONE_PASS_COMMIT}) | "
-          f"previous path ({OLD_COMMIT}) | general path | sine/one-pass | sine/previous | sine/(1 mode) |")
-    print("|---|---|---|---|---|---|---|---|---|")
-    v = np.arange(100.0, 420.1, 10.0) / 3.6
+          f"previous path ({OLD_COMMIT}) | general path | general path ({OLD_GENERAL_COMMIT}) | sine/one-pass | "
+          "sine/previous | sine/(1 mode) | general/previous general |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    v = np.arange(100.0, 420.1, every) / 3.6
     trains = [hslm_a(n) for n in range(1, 11)]
     k = ml._get_kernels()
     available = numba.get_num_threads()
@@ -150,6 +193,8 @@ def cost_in_modes(old, one_pass):
             runs["old"] = lambda tr: old_sweep(old, b, tr, v)
         if one_pass is not None:
             runs["one"] = lambda tr: kernel_sweep(one_pass, b, tr, v)
+        if old_general is not None:
+            runs["old general"] = lambda tr: general_sweep_with(old_general, g, tr, v)
         times = {}
         for name, run in runs.items():
             run(trains[0])  # compile / load the cache
@@ -163,9 +208,10 @@ def cost_in_modes(old, one_pass):
         base = base if M > 1 else times["new"]
         o = times.get("old", math.nan)
         p = times.get("one", math.nan)
+        og = times.get("old general", math.nan)
         print(f"| {M} | {steps:.0f} | {1e3 * times['new']:.3f} ms | {1e3 * p:.3f} ms | {1e3 * o:.3f} ms | "
-              f"{1e3 * times['general']:.3f} ms | {times['new'] / p:.2f} | {times['new'] / o:.2f} | "
-              f"{times['new'] / base:.2f} |")
+              f"{1e3 * times['general']:.3f} ms | {1e3 * og:.3f} ms | {times['new'] / p:.2f} | "
+              f"{times['new'] / o:.2f} | {times['new'] / base:.2f} | {times['general'] / og:.2f} |")
         sys.stdout.flush()
     numba.set_num_threads(available)
 
@@ -298,6 +344,7 @@ def main():
     ap.add_argument("--modes", type=int, nargs="+", default=[1, 3, 10])
     ap.add_argument("--skip-accuracy", action="store_true")
     ap.add_argument("--only", choices=("cost", "torsion", "accuracy"), help="run one part only")
+    ap.add_argument("--cost-every", type=float, default=10.0, help="km/h between speeds of the cost part")
     args = ap.parse_args()
     print(f"machine: {os.cpu_count()} cores; load average {os.getloadavg()[0]:.2f}")
     old = old_kernels()
@@ -305,14 +352,15 @@ def main():
     if old is None or one_pass is None:
         print(f"(kernels of {OLD_COMMIT} / {ONE_PASS_COMMIT} not available from git: their columns are left out)")
     if args.only in (None, "cost"):
-        cost_in_modes(old, one_pass)
+        old_general = old_general_kernels()
+        cost_in_modes(old, one_pass, old_general, args.cost_every)
     if args.only in (None, "torsion"):
         torsion(one_pass)
     if args.only is None:
         threads()
         any_structure()
     if not args.skip_accuracy and args.only in (None, "accuracy"):
-        accuracy(args, old)
+        accuracy(args, old, old_general_kernels())
 
 
 if __name__ == "__main__":
