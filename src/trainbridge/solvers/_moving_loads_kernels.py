@@ -12,8 +12,8 @@ force per unit modal mass, for **sine modes** (``phi_i = sin(i pi x / L)``):
 entry ``v`` jumps by ``+c_i P_k``; at its exit (``sin(i pi) = 0``) by
 ``-(-1)^i c_i P_k``. Any other shapes: :mod:`trainbridge.solvers._general_load_kernels`.
 
-Outputs: rows ``R[r] @ q`` of an output matrix (output points, then twist rows), each with its
-own candidates; the result holds the maxima over the points, the twist and the points' indices.
+Outputs: rows ``R[r] @ q`` of an output matrix (output points, then twist rows), each sampled and
+bounded on its own; the result holds the maxima over the points, the twist and the points' indices.
 
 Maxima, in two passes. **Pass 1** advances the exact solution over a grid and every event
 (axle entry or exit) and keeps the state at the start of every interval. The end of every

@@ -35,16 +35,19 @@ sines through this path: maxima within 5e-6 of the closed form (tests).
 Shapes are read from a table of values and slopes per support-to-support
 segment, interpolated by cubic Hermite polynomials (``(k dx)^4/384 = 4e-10``).
 
-Maxima (both paths): samples at ``samples_per_period`` (default 6) per
-period of the fastest component and at every event; between samples the
-cubic Hermite interpolant of exact values and derivatives (velocity, jerk)
-proposes the interior extrema, and every candidate within 1 % of the largest
-estimate is located on the exact solution by Newton iterations on its exact
-derivative (the state at any instant of a step is known). Every value taken
-is a value of the exact solution, so the maxima are never above the exact
-ones and below them only by a missed extremum; docs/benchmarks.md has the
-errors measured over whole HSLM-A envelopes. Modes whose shape vanishes at
-the output point (even modes at midspan) are left out: they add nothing there.
+Maxima (both paths): exact samples on a grid that follows the low modes and
+at every event, and per interval a rigorous bound of each output (cubic Hermite
+basis bound of the samples plus its interpolation error, plus the amplitudes of
+the modes left off the grid). The intervals whose bound can reach the maxima
+are then sampled at ``samples_per_period`` (default 6) per period of the
+fastest component, highest bound first, and the interior extrema proposed by
+the Hermite interpolant of exact values and derivatives (velocity, jerk) are
+located on the exact solution by Newton iterations on its exact derivative
+(the state at any instant of a step is known). Every value taken is a value of
+the exact solution, so the maxima are never above the exact ones and below
+them only by a missed extremum; docs/benchmarks.md has the errors measured
+over whole HSLM-A envelopes. Modes whose shape vanishes at the output point
+(even modes at midspan) are left out: they add nothing there.
 
 Outputs (:func:`sweep_outputs`): an output matrix ``R`` (points x modes) gives the deflection
 ``R q`` and acceleration ``R q''`` at several points of the output line (``[output] positions``,
@@ -56,14 +59,12 @@ train's track: shapes ``phi_i + e theta_j``, so each axle applies its force and 
 A simply supported torsional deck keeps the closed form (``sine_modes``: per-mode numbers and
 amplitudes ``e``).
 
-Cost: on the general path the samples follow the free vibration of the highest mode kept
-(``n_M = M^2 n0`` for a simply supported span), so a passage costs ``O(M * M^2)``. On the sine
-path the grid follows the low modes (up to twice the lowest frequency) when the fine grid is at
-least 12 times finer; a coarse interval is sampled on the fine grid only where the low modes'
-Hermite bound plus a rigorous bound of every high mode's amplitude (``omega^k |C| + Omega^k |D|``
-of its free and harmonic parts) can reach 99 % of the maxima (measured: 10 modes 2.7x, 25 modes
-4.4x faster, docs/benchmarks.md); sweeps run on one thread below
-:data:`PARALLEL_WORK` mode-steps per thread, where threads were measured not to pay.
+Cost: the fine sampling is needed only in the intervals whose bound reaches the maxima, so a
+passage costs about the grid of the low modes times ``M`` plus those intervals (the sine path:
+3 modes 1.45x one mode, 25 modes 43x; the general path's step also follows the forcing of the
+highest mode's wavenumber). The cost estimate counts the fine grid, on the safe side. Sweeps run
+on one thread below :data:`PARALLEL_WORK` mode-steps per thread, where threads were measured not
+to pay.
 
 Undamped resonance of a sine mode (``zeta = 0`` and ``Omega = omega``,
 ``V = 2 i n0 L``) makes the harmonic particular solution singular; there the
