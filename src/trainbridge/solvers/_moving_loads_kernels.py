@@ -83,6 +83,19 @@ def _prop(q, qd, u, v, w, z, wd, W, al, be, tau):
 
 
 @njit(cache=True, inline="always")
+def _step(q, qd, u, v, e0, e1, e2, e3, cr, sr, al, be, W):
+    """One mode over a step whose free transition ``(e0, e1; e2, e3)`` and rotation ``(cr, sr)``
+    of ``(u, v)`` are tabulated (:func:`_fill_transitions`), exactly: ``(q, qd, u, v)`` (scalars)."""
+    hq = q - (al * u + be * v)
+    hv = qd - W * (al * v - be * u)
+    nq = e0 * hq + e1 * hv
+    nv = e2 * hq + e3 * hv
+    nu = u * cr + v * sr
+    nw = v * cr - u * sr
+    return nq + al * nu + be * nw, nv + W * (al * nw - be * nu), nu, nw
+
+
+@njit(cache=True, inline="always")
 def _derivs(q, qd, u, v, w, z, W):
     """Modal ``(q'', q''', q'''')`` of one mode from its state (scalars)."""
     zw = 2.0 * z * w
@@ -230,17 +243,13 @@ def _refine(X0, hf, ns, r0, r1, n_out, need, w, z, wd, W, al, be, R, Et, Xs, Xe,
             Xs[i, 1] = qd
             Xs[i, 2] = u
             Xs[i, 3] = v
-            hq = q - (al[i] * u + be[i] * v)
-            hv = qd - W[i] * (al[i] * v - be[i] * u)
-            nq = Et[i, 0] * hq + Et[i, 1] * hv
-            nv = Et[i, 2] * hq + Et[i, 3] * hv
-            nu = u * Et[i, 4] + v * Et[i, 5]
-            nw = v * Et[i, 4] - u * Et[i, 5]
-            Xe[i, 0] = nq + al[i] * nu + be[i] * nw
-            Xe[i, 1] = nv + W[i] * (al[i] * nw - be[i] * nu)
+            nq, nv, nu, nw = _step(q, qd, u, v, Et[i, 0], Et[i, 1], Et[i, 2], Et[i, 3], Et[i, 4],
+                                   Et[i, 5], al[i], be[i], W[i])
+            Xe[i, 0] = nq
+            Xe[i, 1] = nv
             Xe[i, 2] = nu
             Xe[i, 3] = nw
-            qa, qj, _ = _derivs(Xe[i, 0], Xe[i, 1], nu, nw, w[i], z[i], W[i])
+            qa, qj, _ = _derivs(nq, nv, nu, nw, w[i], z[i], W[i])
             Dd[i, 0] = qa
             Dd[i, 1] = qj
         for r in range(r0, r1):
@@ -423,16 +432,8 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
             q, qd, u, v = X[i, 0], X[i, 1], X[i, 2], X[i, 3]
             C, Dm = _amplitudes(q, qd, u, v, w[i], z[i], wd[i], W[i], al[i], be[i])
             if abs(h - dt) <= 1e-12 * dt:
-                hq = q - (al[i] * u + be[i] * v)
-                hv = qd - W[i] * (al[i] * v - be[i] * u)
-                nq = E[i, 0] * hq + E[i, 1] * hv
-                nv = E[i, 2] * hq + E[i, 3] * hv
-                nu = u * E[i, 4] + v * E[i, 5]
-                nw = v * E[i, 4] - u * E[i, 5]
-                X[i, 0] = nq + al[i] * nu + be[i] * nw
-                X[i, 1] = nv + W[i] * (al[i] * nw - be[i] * nu)
-                X[i, 2] = nu
-                X[i, 3] = nw
+                X[i, 0], X[i, 1], X[i, 2], X[i, 3] = _step(q, qd, u, v, E[i, 0], E[i, 1], E[i, 2], E[i, 3],
+                                                           E[i, 4], E[i, 5], al[i], be[i], W[i])
             else:
                 X[i, 0], X[i, 1], X[i, 2], X[i, 3] = _prop(q, qd, u, v, w[i], z[i], wd[i], W[i],
                                                            al[i], be[i], h)
