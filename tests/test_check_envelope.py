@@ -163,3 +163,31 @@ def test_check_result_and_report_unchanged(monkeypatch):
     assert new.info["twist"] == ref.info["twist"] or (
         new.info["twist"]["dynamic"] == pytest.approx(ref.info["twist"]["dynamic"], rel=1e-12))
     assert render_report(new) == render_report(ref)
+
+
+@pytest.mark.parametrize("make, model, sweeps", [
+    (bending_deck, "moving-loads", 3),
+    (torsional_deck, "moving-loads", 4),  # one sweep per point, and the twist's own
+    (torsional_deck, "sim", 3),  # the twist read in the first point's sweep
+], ids=["bending", "torsion", "torsion-sim"])
+def test_passages_computed_counts_every_sweep(monkeypatch, make, model, sweeps):
+    """The report's "passages computed" is the number of passages the sweeps of the envelope
+    actually ran, counted here at the sweep itself."""
+    import trainbridge.analysis.sweep as sweep_module
+    from trainbridge.trains.resolve import resolve_train
+
+    calls = []
+    real = sweep_module.sweep
+
+    def counting(structure, trains, speeds, *args, **kwargs):
+        calls.append(len(trains) * np.size(speeds))
+        return real(structure, trains, speeds, *args, **kwargs)
+
+    monkeypatch.setattr(sweep_module, "sweep", counting)
+    structure = make()
+    trains = [resolve_train("eurostar", model)] if model == "sim" else [axle_train("hslm-a1")]
+    speeds = np.array([250.0, 300.0]) / 3.6
+    xs = [f * L for f in FRACTIONS]
+    rows = envelope_rows(structure, trains, speeds, model, AnalysisOptions(), xs)
+    assert sum(calls) == len(rows) * sweeps
+    assert check_module.envelope_sweeps(structure, model, xs) == sweeps

@@ -472,7 +472,7 @@ def check(
         "frequencies": [float(f) for f in b.frequencies],
         "speed_range_kmh": [float(ms_to_kmh(speeds[0])), float(ms_to_kmh(speeds[-1]))],
         "speed_step_kmh": float(speed_step_kmh),
-        "n_passages": len(rows) * len(xs),
+        "n_passages": len(rows) * envelope_sweeps(b, model, xs),
         "model": model,
         "phi2": phi2(l_phi),
         "phi3": phi3(l_phi),
@@ -667,7 +667,7 @@ def envelope_rows(structure, trains, speeds, model, options, xs, progress=False)
 
     L = float(structure.length)
     twist_once = has_torsion(structure) and len(xs) > 1
-    separate = twist_once and get_model(model, "model").name == "moving-loads"
+    separate = _twist_swept_apart(structure, model, xs)
     merged, twist = None, None
     for k, x in enumerate(xs):
         s = WithoutTwist(structure) if twist_once and (separate or k > 0) else structure
@@ -694,6 +694,18 @@ def envelope_rows(structure, trains, speeds, model, options, xs, progress=False)
     if twist is not None:
         merged = [_with_twist(r, tw) for r, tw in zip(merged, twist)]
     return merged
+
+
+def _twist_swept_apart(structure, model, xs) -> bool:
+    """True when :func:`envelope_rows` reads the twist in a sweep of its own (travelling loads
+    on a deck with torsion, several reading points)."""
+    return has_torsion(structure) and len(xs) > 1 and get_model(model, "model").name == "moving-loads"
+
+
+def envelope_sweeps(structure, model, xs) -> int:
+    """Sweeps of the whole envelope :func:`envelope_rows` computes: one per reading point, plus
+    the twist's own one where it is read apart."""
+    return len(xs) + int(_twist_swept_apart(structure, model, xs))
 
 
 def _sweep_rows(structure, trains, speeds, model, options, progress) -> list[dict]:
