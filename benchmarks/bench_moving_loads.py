@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
+import inspect
 import math
 import os
 import subprocess
@@ -45,6 +46,8 @@ OLD_COMMIT = "720383b"
 """The fast path the issue measured (maxima read on the grid, biased low)."""
 OLD_GENERAL_COMMIT = "c571fce"
 """The general path before its coarse grid (every sample on the highest mode's grid)."""
+PREVIOUS_GENERAL_COMMIT = "7f0d435"
+"""The general path with cubic Hermite forcing on the highest mode's wavenumber (before gencost3)."""
 ONE_PASS_COMMIT = "6f512ae"
 """The exact-maxima kernel read in one pass (candidates within a margin of the estimates)."""
 
@@ -66,21 +69,21 @@ def old_kernels(commit=OLD_COMMIT):
     return mod
 
 
-def old_general_kernels():
-    """The general path at :data:`OLD_GENERAL_COMMIT`, compiled from git (None when unavailable)."""
+def old_general_kernels(commit=OLD_GENERAL_COMMIT):
+    """The general path at ``commit``, compiled from git (None when unavailable)."""
     try:
         src = subprocess.run(
             ["git", "-C", HERE, "show",
-             f"{OLD_GENERAL_COMMIT}:src/trainbridge/solvers/_general_load_kernels.py"],
+             f"{commit}:src/trainbridge/solvers/_general_load_kernels.py"],
             capture_output=True, check=True, text=True).stdout
     except (OSError, subprocess.CalledProcessError):
         return None
     src = src.replace("from ._extrema_kernels", "from trainbridge.solvers._extrema_kernels")
     src = src.replace("cache=True", "cache=False")
-    path = os.path.join(tempfile.mkdtemp(), "old_general_load_kernels.py")
+    path = os.path.join(tempfile.mkdtemp(), f"general_load_kernels_{commit}.py")
     with open(path, "w") as fh:
         fh.write(src)
-    spec = importlib.util.spec_from_file_location("old_general_load_kernels", path)
+    spec = importlib.util.spec_from_file_location(f"general_load_kernels_{commit}", path)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     return mod
@@ -91,14 +94,23 @@ def general_sweep_with(kernels, structure, train, speeds):
     rows = ml._output_shape(structure, None)[None, :]
     keep = ml._active(rows)
     table = ml.shape_table(structure, keep)
+    arrays, step = table.arrays(), table.step_length
+    if "tab_ddphi" not in inspect.signature(kernels.general_sweep_serial.py_func).parameters:
+        # a kernel of cubic Hermite forcing: its own table (values and slopes, k dx = 0.02) and step
+        saved, ml.TABLE_RESOLUTION = ml.TABLE_RESOLUTION, 0.02
+        try:
+            table = ml.shape_table(structure, keep)
+        finally:
+            ml.TABLE_RESOLUTION = saved
+        arrays, step = table.arrays()[:7], (384.0 * ml.FORCING_TOLERANCE) ** 0.25 / table.wavenumber
     omegas = np.ascontiguousarray(np.asarray(structure.omegas, float)[keep])
     out = np.zeros((speeds.size, 5))
     kernels.general_sweep_serial(
         np.ascontiguousarray(speeds, float), np.ascontiguousarray(train.positions, float),
         np.ascontiguousarray(train.loads, float), omegas,
         np.ascontiguousarray(np.asarray(structure.dampings, float)[keep]),
-        np.ascontiguousarray(rows[:, keep]), 1, *table.arrays(), 2.0 / structure.first_frequency,
-        table.step_length, float(omegas.max() / (2 * math.pi)), 6, out)
+        np.ascontiguousarray(rows[:, keep]), 1, *arrays, 2.0 / structure.first_frequency,
+        step, float(omegas.max() / (2 * math.pi)), 6, out)
     return out[:, 0], out[:, 1]
 
 

@@ -24,16 +24,16 @@ sample to sample (the exit of an axle jumps the forcing's quadrature by
 ``(-1)^i``).
 
 Any other shapes (``sine_span`` None): :func:`sweep_maxima` and
-:func:`simulate` advance each mode exactly under the cubic Hermite
-interpolant in time of its forcing, built from the exact ``f_i`` and
-``f_i'`` at the ends of every step; steps are split wherever an axle crosses
-a support (where shapes may have kinks). The interpolation error is at most
-``h^4/384 max|d4 f_i/dt4| <= (k V h)^4/384`` of the forcing, ``k`` the
+:func:`simulate` advance each mode exactly under the quintic Hermite
+interpolant in time of its forcing, built from the exact ``f_i``, ``f_i'``
+and ``f_i''`` at the ends of every step; steps are split wherever an axle
+crosses a support (where shapes may have kinks). The interpolation error is at
+most ``h^6/46080 max|d6 f_i/dt6| <= (k V h)^6/46080`` of the forcing, ``k`` the
 largest shape wavenumber ``sqrt(max|phi''|/max|phi|)`` (:class:`ShapeTable`);
 ``h`` is chosen so that this bound is :data:`FORCING_TOLERANCE`. Measured on
 sines through this path: maxima within 5e-6 of the closed form (tests).
-Shapes are read from a table of values and slopes per support-to-support
-segment, interpolated by cubic Hermite polynomials (``(k dx)^4/384 = 4e-10``).
+Shapes are read from a table of values, slopes and curvatures per
+support-to-support segment, interpolated by quintic Hermite polynomials.
 
 Maxima (both paths): exact samples on a grid that follows the low modes and
 at every event, and per interval a rigorous bound of each output (cubic Hermite
@@ -91,10 +91,11 @@ HISTORY_SAMPLES_PER_PERIOD = 40
 """Default samples per period of the fastest component for time histories."""
 
 FORCING_TOLERANCE = 1e-7
-"""Any shapes: bound ``(k V h)^4 / 384`` on the cubic Hermite forcing error, relative to the forcing."""
+"""Any shapes: bound ``(k V h)^6 / 46080`` on the quintic Hermite forcing error, relative to the forcing."""
 
-TABLE_RESOLUTION = 0.02
-"""Any shapes: ``k dx`` of the shape table (Hermite error ``(k dx)^4/384 = 4e-10`` of the shape)."""
+TABLE_RESOLUTION = 0.05
+"""Any shapes: ``k dx`` of the shape table (quintic Hermite error ``(k dx)^6/46080 = 3e-13`` of the
+shape, measured 1e-9 of the curvature: test_moving_loads_general.py)."""
 
 PARALLEL_WORK = 1.0e6
 """Mode-steps of work per thread below which a sweep runs on one thread (measured, see docs/benchmarks.md)."""
@@ -159,8 +160,8 @@ class ShapeTable:
 
     Segments run between consecutive supports (where shapes may have kinks);
     each is cut into ``seg_n`` equal cells of ``seg_dx`` [m]; node ``seg_off[s]
-    + c`` of ``tab_phi``/``tab_dphi`` holds ``phi_i / M_i`` [1/kg] and
-    ``phi_i' / M_i`` [1/(kg m)]. ``wavenumber`` [1/m] is the largest
+    + c`` of ``tab_phi``/``tab_dphi``/``tab_ddphi`` holds ``phi_i / M_i`` [1/kg],
+    ``phi_i' / M_i`` [1/(kg m)] and ``phi_i'' / M_i`` [1/(kg m^2)]. ``wavenumber`` [1/m] is the largest
     ``sqrt(max|phi_i''| / max|phi_i|)``; ``step_length`` [m] the distance a
     train may travel in one step for the forcing bound :data:`FORCING_TOLERANCE`.
     """
@@ -172,13 +173,14 @@ class ShapeTable:
     seg_off: np.ndarray
     tab_phi: np.ndarray
     tab_dphi: np.ndarray
+    tab_ddphi: np.ndarray
     wavenumber: float
     step_length: float
 
     def arrays(self) -> tuple:
         """The arrays in the order the kernels take them."""
         return (self.seg_a, self.seg_b, self.seg_dx, self.seg_n, self.seg_off, self.tab_phi,
-                self.tab_dphi)
+                self.tab_dphi, self.tab_ddphi)
 
 
 def _inside(a: float, b: float, n: int) -> np.ndarray:
@@ -210,11 +212,12 @@ def shape_table(structure, keep=None) -> ShapeTable:
     seg_n = np.array([max(16, int(math.ceil((b - a) * k / TABLE_RESOLUTION)))
                       for a, b in zip(sup[:-1], sup[1:])], dtype=np.int64)
     seg_off = np.concatenate([[0], np.cumsum(seg_n + 1)[:-1]]).astype(np.int64)
-    phis, slopes = [], []
+    phis, slopes, curvatures = [], [], []
     for a, b, n in zip(sup[:-1], sup[1:], seg_n):
         x = _inside(a, b, int(n))
         phis.append(structure.shapes(x)[:, keep] / masses)
         slopes.append(structure.shape_slopes(x)[:, keep] / masses)
+        curvatures.append(structure.shape_curvatures(x)[:, keep] / masses)
     return ShapeTable(
         seg_a=np.ascontiguousarray(sup[:-1]),
         seg_b=np.ascontiguousarray(sup[1:]),
@@ -223,8 +226,9 @@ def shape_table(structure, keep=None) -> ShapeTable:
         seg_off=seg_off,
         tab_phi=np.ascontiguousarray(np.vstack(phis)),
         tab_dphi=np.ascontiguousarray(np.vstack(slopes)),
+        tab_ddphi=np.ascontiguousarray(np.vstack(curvatures)),
         wavenumber=k,
-        step_length=(384.0 * FORCING_TOLERANCE) ** 0.25 / k,
+        step_length=(46080.0 * FORCING_TOLERANCE) ** (1.0 / 6.0) / k,
     )
 
 
