@@ -94,7 +94,7 @@ def general_sweep_with(kernels, structure, train, speeds):
     rows = ml._output_shape(structure, None)[None, :]
     keep = ml._active(rows)
     table = ml.shape_table(structure, keep)
-    arrays, step = table.arrays(), table.step_length
+    arrays, step = table.arrays(), table.mode_steps
     if "tab_ddphi" not in inspect.signature(kernels.general_sweep_serial.py_func).parameters:
         # a kernel of cubic Hermite forcing: its own table (values and slopes, k dx = 0.02) and step
         saved, ml.TABLE_RESOLUTION = ml.TABLE_RESOLUTION, 0.02

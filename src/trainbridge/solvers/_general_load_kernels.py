@@ -38,8 +38,8 @@ _LOW = 2.0
 others are bounded by their amplitudes there (:func:`general_passage_maxima`)."""
 _SPLIT = 2
 """The coarse grid applies when the fine one has at least this many points per coarse one."""
-_COARSE_FORCING = 0.6
-"""The coarse grid's step is at most this fraction of the forcing's step ``h_force_vl / V``."""
+_COARSE_FORCING = 1.0
+"""The coarse grid's step is at most this fraction of the low modes' forcing step."""
 _NC = 6
 """Coefficients of the forcing polynomial in time (quintic)."""
 _CW = 2 + 2 * _NC
@@ -51,8 +51,8 @@ _CW = 2 + 2 * _NC
 # ---------------------------------------------------------------------------
 @njit(cache=True, _nrt=False)
 def _forcing(t, tm, speed, positions, loads, first, seg_a, seg_b, seg_dx, seg_n, seg_off,
-             tab_phi, tab_dphi, tab_ddphi, F):
-    """``F[0, i], F[1, i], F[2, i]``: modal force of mode ``i`` per unit modal mass at ``t`` and its
+             tab_phi, tab_dphi, tab_ddphi, i0, F):
+    """``F[0, i], F[1, i], F[2, i]``, modes ``i >= i0``: modal force per unit modal mass at ``t`` and its
     first two time derivatives, every axle read on the segment holding it at ``tm`` (one-sided
     values at an event). ``first``: the first axle that may be on the structure at ``tm``;
     returns the updated value.
@@ -60,7 +60,7 @@ def _forcing(t, tm, speed, positions, loads, first, seg_a, seg_b, seg_dx, seg_n,
     ``tab_phi``, ``tab_dphi``, ``tab_ddphi`` (node, mode): shape values, slopes and curvatures
     divided by ``M_i``; between nodes the quintic Hermite interpolant and its derivatives."""
     M = F.shape[1]
-    for i in range(M):
+    for i in range(i0, M):
         F[0, i] = 0.0
         F[1, i] = 0.0
         F[2, i] = 0.0
@@ -119,7 +119,7 @@ def _forcing(t, tm, speed, positions, loads, first, seg_a, seg_b, seg_dx, seg_n,
         e3 = Pa * e3
         k0 = seg_off[s] + c
         k1 = k0 + 1
-        for i in range(M):
+        for i in range(i0, M):
             y0 = tab_phi[k0, i]
             m0 = tab_dphi[k0, i]
             c0 = tab_ddphi[k0, i]
@@ -143,21 +143,21 @@ def _forcing_ends(at_event, t0, t1, speed, positions, loads, first, seg_a, seg_b
     tm = 0.5 * (t0 + t1)
     if at_event:
         _forcing(t0, tm, speed, positions, loads, first, seg_a, seg_b, seg_dx, seg_n, seg_off,
-                 tab_phi, tab_dphi, tab_ddphi, F0)
+                 tab_phi, tab_dphi, tab_ddphi, 0, F0)
     else:
         for j in range(3):
             for i in range(F0.shape[1]):
                 F0[j, i] = F1[j, i]
     return _forcing(t1, tm, speed, positions, loads, first, seg_a, seg_b, seg_dx, seg_n, seg_off,
-                    tab_phi, tab_dphi, tab_ddphi, F1)
+                    tab_phi, tab_dphi, tab_ddphi, 0, F1)
 
 
 @njit(cache=True, _nrt=False)
-def _poly_coefficients(h, F0, F1, w, z, cf, pp):
+def _poly_coefficients(h, F0, F1, w, z, cf, pp, i0):
     """Quintic Hermite forcing ``cf[i, 0:6]`` on ``[0, h]`` from the ends' values and first two
     derivatives, and its particular solution ``pp[i, 0:6]``
-    (``omega^2 p_k + 2 zeta omega (k+1) p_(k+1) + (k+2)(k+1) p_(k+2) = c_k``)."""
-    for i in range(w.size):
+    (``omega^2 p_k + 2 zeta omega (k+1) p_(k+1) + (k+2)(k+1) p_(k+2) = c_k``), modes ``i >= i0``."""
+    for i in range(i0, w.size):
         c0 = F0[0, i]
         c1 = F0[1, i]
         c2 = 0.5 * F0[2, i]
@@ -391,7 +391,7 @@ def _advance(at_event, tc, t1, how, speed, positions, loads, first, seg_a, seg_b
     h = t1 - tc
     first = _forcing_ends(at_event, tc, t1, speed, positions, loads, first, seg_a, seg_b, seg_dx,
                           seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, F0, F1)
-    _poly_coefficients(h, F0, F1, w, z, cf, pp)
+    _poly_coefficients(h, F0, F1, w, z, cf, pp, 0)
     for i in range(w.size):
         _derivatives(q[i], qd[i], F0[0, i], F0[1, i], F0[2, i], w, z, A0, i)
         qq, qv, _, _, _ = _poly_state(q, qd, w, z, wd, cf, pp, h, Eu, how, i)
@@ -588,7 +588,66 @@ def general_passage(speed, positions, loads, omegas, zetas, R, n_out, seg_a, seg
 
 
 @njit(cache=True, _nrt=False)
-def _interval_bound(h, q0, qd0, pp, A0, A1, R, n_out, low, w, z, wd, amp, bnd):
+def _amplitude(h, q0, qd0, pp, w, z, wd, i):
+    """Bounds of ``|q|`` and ``|q''|`` of mode ``i`` over ``[0, h]`` from the start ``(q0, qd0)``
+    and the particular quintic ``pp[i]``: ``|C| + max|p|`` and ``omega^2 |C| + max|p''|``, ``C``
+    the complex amplitude of the damped free vibration (``|q^(k)_free| <= omega^k |C|``)."""
+    hq = q0 - pp[i, 0]
+    hv = qd0 - pp[i, 1]
+    C = math.sqrt(hq * hq + ((hv + z[i] * w[i] * hq) / wd[i]) ** 2)
+    p0, p1, p2 = abs(pp[i, 0]), abs(pp[i, 1]), abs(pp[i, 2])
+    p3, p4, p5 = abs(pp[i, 3]), abs(pp[i, 4]), abs(pp[i, 5])
+    a0 = C + p0 + h * (p1 + h * (p2 + h * (p3 + h * (p4 + h * p5))))
+    a2 = w[i] * w[i] * C + 2.0 * p2 + h * (6.0 * p3 + h * (12.0 * p4 + h * 20.0 * p5))
+    return a0, a2
+
+
+@njit(cache=True, _nrt=False)
+def _high_modes(tc, h, ns, how, Es, i0, speed, positions, loads, first, seg_a, seg_b, seg_dx,
+                seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, w, z, wd, q, qd, F0, F1, Fa, Fb, cfs,
+                pps, amp, A1):
+    """Modes ``i >= i0`` over ``[tc, tc + h]`` in ``ns`` equal sub-intervals, each under the quintic
+    of its own ends' forcing (the interval is longer than their forcing step; the same axles on
+    the same segments throughout: no event inside). Their amplitudes, the largest over the
+    sub-intervals (:func:`_amplitude`), go to ``amp``; their end derivatives to ``A1`` (from the
+    end forcing ``F1``). ``how`` 1: ``Es`` is the transition over ``h / ns``. ``q, qd``: the start."""
+    M = w.size
+    hs = h / ns
+    tm = tc + 0.5 * h
+    for j in range(3):
+        for i in range(i0, M):
+            Fa[j, i] = F0[j, i]
+    for i in range(i0, M):
+        amp[i, 0] = 0.0
+        amp[i, 1] = 0.0
+        A1[i, 0] = q[i]
+        A1[i, 1] = qd[i]
+    for m in range(1, ns + 1):
+        if m == ns:
+            for j in range(3):
+                for i in range(i0, M):
+                    Fb[j, i] = F1[j, i]
+        else:
+            _forcing(tc + m * hs, tm, speed, positions, loads, first, seg_a, seg_b, seg_dx, seg_n,
+                     seg_off, tab_phi, tab_dphi, tab_ddphi, i0, Fb)
+        _poly_coefficients(hs, Fa, Fb, w, z, cfs, pps, i0)
+        for i in range(i0, M):
+            a0, a2 = _amplitude(hs, A1[i, 0], A1[i, 1], pps, w, z, wd, i)
+            amp[i, 0] = max(amp[i, 0], a0)
+            amp[i, 1] = max(amp[i, 1], a2)
+        for i in range(i0, M):
+            qq, qv, _, _, _ = _poly_state(A1[:, 0], A1[:, 1], w, z, wd, cfs, pps, hs, Es, how, i)
+            A1[i, 0] = qq
+            A1[i, 1] = qv
+        for j in range(3):
+            for i in range(i0, M):
+                Fa[j, i] = Fb[j, i]
+    for i in range(i0, M):
+        _derivatives(A1[i, 0], A1[i, 1], F1[0, i], F1[1, i], F1[2, i], w, z, A1, i)
+
+
+@njit(cache=True, _nrt=False)
+def _interval_bound(h, q0, qd0, pp, A0, A1, R, n_out, low, w, z, wd, amp, bnd, i_hi):
     """Bound of every row over an interval ``[0, h]``; per kind the largest over the rows into ``bnd``.
 
     Under the quintic forcing a mode is its quintic particular solution ``p`` plus a damped free
@@ -599,22 +658,20 @@ def _interval_bound(h, q0, qd0, pp, A0, A1, R, n_out, low, w, z, wd, amp, bnd):
     ``max(|y0|, |y1|) + 4/27 h (|m0| + |m1|)``, plus its interpolation error
     ``h^4/384 max|y^(4)|`` (``omega^4 |C| + max|p''''|`` for a value, ``omega^6 |C|`` for an
     acceleration: ``p`` has no sixth derivative); the others by ``|C| + max|p|`` and
-    ``omega^2 |C| + max|p''|``."""
+    ``omega^2 |C| + max|p''|`` (:func:`_amplitude`). The amplitudes of the modes from ``i_hi`` on
+    are given in ``amp`` (the high modes advanced in sub-intervals, :func:`_high_modes`)."""
     M = w.size
     e4 = h ** 4 / 384.0
-    for i in range(M):
-        hq = q0[i] - pp[i, 0]
-        hv = qd0[i] - pp[i, 1]
-        C = math.sqrt(hq * hq + ((hv + z[i] * w[i] * hq) / wd[i]) ** 2)
-        w2 = w[i] * w[i]
-        p0, p1, p2 = abs(pp[i, 0]), abs(pp[i, 1]), abs(pp[i, 2])
-        p3, p4, p5 = abs(pp[i, 3]), abs(pp[i, 4]), abs(pp[i, 5])
+    for i in range(i_hi):
         if low[i]:
-            amp[i, 0] = e4 * (w2 * w2 * C + 24.0 * p4 + 120.0 * h * p5)
+            hq = q0[i] - pp[i, 0]
+            hv = qd0[i] - pp[i, 1]
+            C = math.sqrt(hq * hq + ((hv + z[i] * w[i] * hq) / wd[i]) ** 2)
+            w2 = w[i] * w[i]
+            amp[i, 0] = e4 * (w2 * w2 * C + 24.0 * abs(pp[i, 4]) + 120.0 * h * abs(pp[i, 5]))
             amp[i, 1] = e4 * w2 * w2 * w2 * C
         else:
-            amp[i, 0] = C + p0 + h * (p1 + h * (p2 + h * (p3 + h * (p4 + h * p5))))
-            amp[i, 1] = w2 * C + 2.0 * p2 + h * (6.0 * p3 + h * (12.0 * p4 + h * 20.0 * p5))
+            amp[i, 0], amp[i, 1] = _amplitude(h, q0[i], qd0[i], pp, w, z, wd, i)
     for k in range(3):
         bnd[k] = 0.0
     for r in range(R.shape[0]):
@@ -640,44 +697,63 @@ def _interval_bound(h, q0, qd0, pp, A0, A1, R, n_out, low, w, z, wd, amp, bnd):
 
 
 @njit(cache=True, _nrt=False)
-def _refine(t0, t1, q0, qd0, first, h_f, speed, positions, loads, seg_a, seg_b, seg_dx, seg_n,
+def _refine(t0, t1, q0, qd0, first, h_f, h_s, speed, positions, loads, seg_a, seg_b, seg_dx, seg_n,
             seg_off, tab_phi, tab_dphi, tab_ddphi, w, z, wd, Eu, R, n_out, F0, F1, cf, pp, A0,
             A1, pv, ob, mx, hm, arg, S, nst):
-    """Sample a kept interval ``[t0, t1]`` (no event inside, start state ``q0, qd0``) every
-    ``h_f`` or less on the exact solution under its forcing (evaluated again at its ends) and
-    search every sub-interval for candidates; returns the store's count."""
+    """Sample a kept interval ``[t0, t1]`` (no event inside; start state ``q0, qd0``, overwritten)
+    in equal pieces of at most ``h_s`` (the forcing's step of every mode), each under the quintic
+    of its ends' forcing, every ``h_f`` or less on the exact solution, and search every
+    sub-interval for candidates; returns the store's count."""
     M = w.size
     h = t1 - t0
-    _forcing_ends(True, t0, t1, speed, positions, loads, first, seg_a, seg_b, seg_dx, seg_n,
-                  seg_off, tab_phi, tab_dphi, tab_ddphi, F0, F1)
-    _poly_coefficients(h, F0, F1, w, z, cf, pp)
-    for i in range(M):
-        _derivatives(q0[i], qd0[i], F0[0, i], F0[1, i], F0[2, i], w, z, A0, i)
-    _rows_obs(R, A0, pv)
-    ns = max(1, int(math.ceil(h / h_f - 1e-9)))
-    tprev = 0.0
-    for sidx in range(1, ns + 1):
-        tau = h if sidx == ns else sidx * (h / ns)
+    npc = max(1, int(math.ceil(h / h_s - 1e-9)))
+    hp = h / npc
+    tm = 0.5 * (t0 + t1)
+    _forcing(t0, tm, speed, positions, loads, first, seg_a, seg_b, seg_dx, seg_n, seg_off,
+             tab_phi, tab_dphi, tab_ddphi, 0, F1)
+    for pc in range(npc):
+        ta = t0 + pc * hp
+        tb = t1 if pc == npc - 1 else t0 + (pc + 1) * hp
+        for j in range(3):
+            for i in range(M):
+                F0[j, i] = F1[j, i]
+        _forcing(tb, tm, speed, positions, loads, first, seg_a, seg_b, seg_dx, seg_n, seg_off,
+                 tab_phi, tab_dphi, tab_ddphi, 0, F1)
+        hpc = tb - ta
+        _poly_coefficients(hpc, F0, F1, w, z, cf, pp, 0)
         for i in range(M):
-            qq, qv, f, fd, fdd = _poly_state(q0, qd0, w, z, wd, cf, pp, tau, Eu, 2, i)
-            _derivatives(qq, qv, f, fd, fdd, w, z, A1, i)
-        _rows_obs(R, A1, ob)
-        nst = _candidates(tau - tprev, pv, ob, n_out, R, mx, hm, arg, S, nst, q0, qd0, cf, pp,
-                          tprev, h, w, z, wd)
-        for r in range(R.shape[0]):
-            for k in range(5):
-                pv[r, k] = ob[r, k]
-        tprev = tau
+            _derivatives(q0[i], qd0[i], F0[0, i], F0[1, i], F0[2, i], w, z, A0, i)
+        _rows_obs(R, A0, pv)
+        ns = max(1, int(math.ceil(hpc / h_f - 1e-9)))
+        tprev = 0.0
+        for sidx in range(1, ns + 1):
+            tau = hpc if sidx == ns else sidx * (hpc / ns)
+            for i in range(M):
+                qq, qv, f, fd, fdd = _poly_state(q0, qd0, w, z, wd, cf, pp, tau, Eu, 2, i)
+                _derivatives(qq, qv, f, fd, fdd, w, z, A1, i)
+            _rows_obs(R, A1, ob)
+            nst = _candidates(tau - tprev, pv, ob, n_out, R, mx, hm, arg, S, nst, q0, qd0, cf, pp,
+                              tprev, hpc, w, z, wd)
+            for r in range(R.shape[0]):
+                for k in range(5):
+                    pv[r, k] = ob[r, k]
+            tprev = tau
+        for i in range(M):
+            q0[i] = A1[i, 0]
+            qd0[i] = A1[i, 1]
     return nst
 
 
 @njit(cache=True, _nrt=False)
-def _coarse_pass(speed, positions, loads, w, z, wd, R, n_out, low, seg_a, seg_b, seg_dx, seg_n,
-                 seg_off, tab_phi, tab_dphi, tab_ddphi, ev, t_end, n_c, h_f, Eu, q, qd, F0, F1, cf,
-                 pp, A0, A1, amp, pv, ob, mx, hm, arg, S, bnd, Tq, Tv, Tt, Tf, Tb):
+def _coarse_pass(speed, positions, loads, w, z, wd, R, n_out, low, i0, h_hi, ns_reg, seg_a, seg_b,
+                 seg_dx, seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, ev, t_end, n_c, h_f, Eu, Es,
+                 q, qd, F0, F1, Fa, Fb, cf, pp, cfs, pps, A0, A1, amp, pv, ob, mx, hm, arg, S, bnd,
+                 Tq, Tv, Tt, Tf, Tb):
     """Pass 1 of :func:`general_passage_maxima` on the coarse grid: samples, candidates of the
     short intervals, bounds and start states of the others (``Tq`` ... ``Tb``); returns
-    ``(kept intervals, stored candidates)``."""
+    ``(kept intervals, stored candidates)``. The modes from ``i0`` on (the high ones) are advanced
+    in sub-intervals of at most ``h_hi`` [s], their forcing's step (:func:`_high_modes`; ``Es``:
+    their transition over ``dt / ns_reg``)."""
     M = w.size
     dt = t_end / n_c
     tiny = 1e-9 * h_f
@@ -706,8 +782,17 @@ def _coarse_pass(speed, positions, loads, w, z, wd, R, n_out, low, seg_a, seg_b,
                 nst = _candidates(h, pv, ob, n_out, R, mx, hm, arg, S, nst, q, qd, cf, pp, 0.0, h,
                                   w, z, wd)
             else:
+                i_hi = M
+                ns = max(1, int(math.ceil(h / h_hi - 1e-9))) if i0 < M else 1
+                if ns > 1:
+                    how_s = 1 if how == 1 and ns == ns_reg else 2
+                    _high_modes(tc, h, ns, how_s, Es, i0, speed, positions, loads, first0, seg_a,
+                                seg_b, seg_dx, seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, w, z,
+                                wd, q, qd, F0, F1, Fa, Fb, cfs, pps, amp, A1)
+                    _rows_obs(R, A1, ob)
+                    i_hi = i0
                 _take_samples(pv, ob, n_out, mx, hm, arg)
-                _interval_bound(h, q, qd, pp, A0, A1, R, n_out, low, w, z, wd, amp, bnd)
+                _interval_bound(h, q, qd, pp, A0, A1, R, n_out, low, w, z, wd, amp, bnd, i_hi)
                 for i in range(M):
                     Tq[n_iv, i] = q[i]
                     Tv[n_iv, i] = qd[i]
@@ -725,7 +810,7 @@ def _coarse_pass(speed, positions, loads, w, z, wd, R, n_out, low, seg_a, seg_b,
 
 
 @njit(cache=True, _nrt=False)
-def _refine_pass(order, n_iv, nst, h_f, speed, positions, loads, w, z, wd, R, n_out, seg_a, seg_b,
+def _refine_pass(order, n_iv, nst, h_f, h_s, speed, positions, loads, w, z, wd, R, n_out, seg_a, seg_b,
                  seg_dx, seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, Eu, q0, qd0, F0, F1, cf, pp,
                  A0, A1, pv, ob, mx, hm, arg, S, Tq, Tv, Tt, Tf, Tb):
     """Pass 2 of :func:`general_passage_maxima`: the kept intervals in the given ``order``,
@@ -742,7 +827,7 @@ def _refine_pass(order, n_iv, nst, h_f, speed, positions, loads, w, z, wd, R, n_
         for i in range(M):
             q0[i] = Tq[j, i]
             qd0[i] = Tv[j, i]
-        nst = _refine(Tt[j, 0], Tt[j, 1], q0, qd0, Tf[j], h_f, speed, positions, loads, seg_a,
+        nst = _refine(Tt[j, 0], Tt[j, 1], q0, qd0, Tf[j], h_f, h_s, speed, positions, loads, seg_a,
                       seg_b, seg_dx, seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, w, z, wd, Eu, R,
                       n_out, F0, F1, cf, pp, A0, A1, pv, ob, mx, hm, arg, S, nst)
     return nst
@@ -750,7 +835,7 @@ def _refine_pass(order, n_iv, nst, h_f, speed, positions, loads, w, z, wd, R, n_
 
 @njit(cache=True)
 def general_passage_maxima(speed, positions, loads, omegas, zetas, R, n_out, seg_a, seg_b, seg_dx,
-                           seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, t_end, h_force_vl, spp,
+                           seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, t_end, mode_steps, spp,
                            res):
     """Maxima over one passage of the linear outputs ``R @ q``, any mode shapes, into ``res``
     (as :func:`general_passage`), sampled finely only where the maxima may be.
@@ -773,17 +858,26 @@ def general_passage_maxima(speed, positions, loads, omegas, zetas, R, n_out, seg
     nr = R.shape[0]
     w = omegas
     z = zetas
-    f_max = 0.0
     w_min = w.min()
+    # the low modes: the leading ones up to _LOW times the lowest frequency
+    i0 = 0
+    while i0 < M and w[i0] <= _LOW * w_min:
+        i0 += 1
+    low = np.zeros(M, dtype=np.bool_)
+    f_max = w.max() / (2 * math.pi)
     f_low = 0.0
-    low = np.empty(M, dtype=np.bool_)
+    h_low = 1e300
+    h_hi = 1e300
     for i in range(M):
-        f_max = max(f_max, w[i] / (2 * math.pi))
-        low[i] = w[i] <= _LOW * w_min
-        if low[i]:
+        if i < i0:
+            low[i] = True
             f_low = max(f_low, w[i] / (2 * math.pi))
-    n_f = general_steps(speed, t_end, h_force_vl, f_max, spp)
-    n_c = general_steps(speed, t_end, _COARSE_FORCING * h_force_vl, f_low, spp)
+            h_low = min(h_low, mode_steps[i])
+        else:
+            h_hi = min(h_hi, mode_steps[i])
+    h_all = min(h_low, h_hi)
+    n_f = general_steps(speed, t_end, h_all, f_max, spp)
+    n_c = general_steps(speed, t_end, _COARSE_FORCING * h_low, f_low, spp)
     if n_f < _SPLIT * n_c:
         rec = np.zeros((1, 2))
         general_passage(speed, positions, loads, omegas, zetas, R, n_out, seg_a, seg_b, seg_dx,
@@ -795,6 +889,13 @@ def general_passage_maxima(speed, positions, loads, omegas, zetas, R, n_out, seg
     dt = t_end / n_c
     Eu = np.empty((M, 4))
     _transition(w, z, wd, dt, Eu)
+    ns_reg = max(1, int(math.ceil(dt / (h_hi / speed) - 1e-9))) if i0 < M else 1
+    Es = np.empty((M, 4))
+    _transition(w, z, wd, dt / ns_reg, Es)
+    Fa = np.zeros((3, M))
+    Fb = np.zeros((3, M))
+    cfs = np.zeros((M, _NC))
+    pps = np.zeros((M, _NC))
     q = np.zeros(M)
     qd = np.zeros(M)
     F0 = np.zeros((3, M))
@@ -817,10 +918,10 @@ def general_passage_maxima(speed, positions, loads, omegas, zetas, R, n_out, seg
     Tf = np.empty(nmax, dtype=np.int64)
     Tb = np.empty((nmax, 3))
     bnd = np.zeros(3)
-    n_iv, nst = _coarse_pass(speed, positions, loads, w, z, wd, R, n_out, low, seg_a, seg_b,
-                             seg_dx, seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, ev, t_end, n_c,
-                             h_f, Eu, q, qd, F0, F1, cf, pp, A0, A1, amp, pv, ob, mx, hm, arg, S,
-                             bnd, Tq, Tv, Tt, Tf, Tb)
+    n_iv, nst = _coarse_pass(speed, positions, loads, w, z, wd, R, n_out, low, i0, h_hi / speed,
+                             ns_reg, seg_a, seg_b, seg_dx, seg_n, seg_off, tab_phi, tab_dphi,
+                             tab_ddphi, ev, t_end, n_c, h_f, Eu, Es, q, qd, F0, F1, Fa, Fb, cf, pp,
+                             cfs, pps, A0, A1, amp, pv, ob, mx, hm, arg, S, bnd, Tq, Tv, Tt, Tf, Tb)
     # branch and bound: the kept intervals by descending bound relative to the estimates
     key = np.empty(n_iv)
     for j in range(n_iv):
@@ -830,7 +931,7 @@ def general_passage_maxima(speed, positions, loads, omegas, zetas, R, n_out, seg
                 kmax = max(kmax, Tb[j, k] / hm[k] if hm[k] > 0.0 else 1e300)
         key[j] = -kmax
     order = np.argsort(key)
-    nst = _refine_pass(order, n_iv, nst, h_f, speed, positions, loads, w, z, wd, R, n_out, seg_a,
+    nst = _refine_pass(order, n_iv, nst, h_f, h_all / speed, speed, positions, loads, w, z, wd, R, n_out, seg_a,
                        seg_b, seg_dx, seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, Eu, q, qd, F0,
                        F1, cf, pp, A0, A1, pv, ob, mx, hm, arg, S, Tq, Tv, Tt, Tf, Tb)
     nst = _prune(S, nst, hm)
@@ -844,31 +945,31 @@ def general_passage_maxima(speed, positions, loads, omegas, zetas, R, n_out, seg
 
 @njit(cache=True)
 def _general_one(s, speeds, positions, loads, omegas, zetas, R, n_out, seg_a, seg_b, seg_dx, seg_n,
-                 seg_off, tab_phi, tab_dphi, tab_ddphi, tail, h_force_vl, f_free, spp, out):
+                 seg_off, tab_phi, tab_dphi, tab_ddphi, tail, mode_steps, f_free, spp, out):
     V = speeds[s]
     t_end = (positions[positions.size - 1] + seg_b[seg_b.size - 1]) / V + tail
     general_passage_maxima(V, positions, loads, omegas, zetas, R, n_out, seg_a, seg_b, seg_dx,
-                           seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, t_end, h_force_vl, spp,
+                           seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, t_end, mode_steps, spp,
                            out[s])
 
 
 @njit(cache=True, parallel=True)
 def general_sweep_parallel(speeds, positions, loads, omegas, zetas, R, n_out, seg_a, seg_b, seg_dx,
-                           seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, tail, h_force_vl, f_free,
+                           seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, tail, mode_steps, f_free,
                            spp, out):
     """Passage maxima at every speed, any mode shapes (threads over speeds)."""
     for s in prange(speeds.size):
         _general_one(s, speeds, positions, loads, omegas, zetas, R, n_out, seg_a, seg_b, seg_dx,
-                     seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, tail, h_force_vl, f_free, spp,
+                     seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, tail, mode_steps, f_free, spp,
                      out)
 
 
 @njit(cache=True)
 def general_sweep_serial(speeds, positions, loads, omegas, zetas, R, n_out, seg_a, seg_b, seg_dx,
-                         seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, tail, h_force_vl, f_free,
+                         seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, tail, mode_steps, f_free,
                          spp, out):
     """As :func:`general_sweep_parallel`, on the calling thread."""
     for s in range(speeds.size):
         _general_one(s, speeds, positions, loads, omegas, zetas, R, n_out, seg_a, seg_b, seg_dx,
-                     seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, tail, h_force_vl, f_free, spp,
+                     seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, tail, mode_steps, f_free, spp,
                      out)

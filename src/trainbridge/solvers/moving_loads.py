@@ -163,7 +163,8 @@ class ShapeTable:
     + c`` of ``tab_phi``/``tab_dphi``/``tab_ddphi`` holds ``phi_i / M_i`` [1/kg],
     ``phi_i' / M_i`` [1/(kg m)] and ``phi_i'' / M_i`` [1/(kg m^2)]. ``wavenumber`` [1/m] is the largest
     ``sqrt(max|phi_i''| / max|phi_i|)``; ``step_length`` [m] the distance a
-    train may travel in one step for the forcing bound :data:`FORCING_TOLERANCE`.
+    train may travel in one step for the forcing bound :data:`FORCING_TOLERANCE`,
+    ``mode_steps`` [m] the same per mode from its own wavenumber.
     """
 
     seg_a: np.ndarray
@@ -176,6 +177,7 @@ class ShapeTable:
     tab_ddphi: np.ndarray
     wavenumber: float
     step_length: float
+    mode_steps: np.ndarray
 
     def arrays(self) -> tuple:
         """The arrays in the order the kernels take them."""
@@ -207,8 +209,8 @@ def shape_table(structure, keep=None) -> ShapeTable:
         x = _inside(a, b, n_pre)
         peak = np.maximum(peak, np.abs(structure.shapes(x)[:, keep]).max(axis=0))
         curv = np.maximum(curv, np.abs(structure.shape_curvatures(x)[:, keep]).max(axis=0))
-    k = float(np.sqrt(curv / np.maximum(peak, 1e-300)).max())
-    k = max(k, math.pi / L)
+    k_modes = np.maximum(np.sqrt(curv / np.maximum(peak, 1e-300)), math.pi / L)
+    k = float(k_modes.max())
     seg_n = np.array([max(16, int(math.ceil((b - a) * k / TABLE_RESOLUTION)))
                       for a, b in zip(sup[:-1], sup[1:])], dtype=np.int64)
     seg_off = np.concatenate([[0], np.cumsum(seg_n + 1)[:-1]]).astype(np.int64)
@@ -229,6 +231,7 @@ def shape_table(structure, keep=None) -> ShapeTable:
         tab_ddphi=np.ascontiguousarray(np.vstack(curvatures)),
         wavenumber=k,
         step_length=(46080.0 * FORCING_TOLERANCE) ** (1.0 / 6.0) / k,
+        mode_steps=np.ascontiguousarray((46080.0 * FORCING_TOLERANCE) ** (1.0 / 6.0) / k_modes),
     )
 
 
@@ -581,7 +584,7 @@ def sweep_outputs(structure, train, speeds, rows, twist=None,
     for s in v:
         t_end = analysis_duration(structure, train, s)
         steps += k.general_steps(s, t_end, table.step_length, f_free, spp)
-    args = (v, pos, loads, omegas, zetas, R, n_out, *table.arrays(), tail, table.step_length,
+    args = (v, pos, loads, omegas, zetas, R, n_out, *table.arrays(), tail, table.mode_steps,
             f_free, spp, out)
     _run(k.general_sweep_serial, k.general_sweep_parallel, 3 * steps * work_rows, v.size, args)
     return out
