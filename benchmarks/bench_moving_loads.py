@@ -176,21 +176,24 @@ def accuracy(args, old, old_general=None):
         sys.stdout.flush()
 
 
-def cost_in_modes(old, one_pass, old_general=None, every=10.0):
+def cost_in_modes(old, one_pass, old_general=None, every=10.0, prev_general=None):
     import numba
 
     print("\n## cost in modes (one thread, CPU time per passage, best of 3 interleaved; 10 HSLM-A x "
           f"100-420 km/h every {every:g} km/h, midspan)")
     print(f"| modes | fine steps per passage (mean) | sine path | one-pass kernel ({ONE_PASS_COMMIT}) | "
           f"previous path ({OLD_COMMIT}) | general path | general path ({OLD_GENERAL_COMMIT}) | sine/one-pass | "
-          "sine/previous | sine/(1 mode) | general/previous general |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+          "sine/previous | sine/(1 mode) | general/previous general | "
+          f"general path ({PREVIOUS_GENERAL_COMMIT}) | general/{PREVIOUS_GENERAL_COMMIT} | general/(1 mode) | "
+          f"{PREVIOUS_GENERAL_COMMIT}/(1 mode) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     v = np.arange(100.0, 420.1, every) / 3.6
     trains = [hslm_a(n) for n in range(1, 11)]
     k = ml._get_kernels()
     available = numba.get_num_threads()
     numba.set_num_threads(1)
     base = math.nan
+    base_g = (math.nan, math.nan)
     for M in (1, 3, 10, 25):
         b = fig1(M)
         g = SineShapes(b)
@@ -207,6 +210,8 @@ def cost_in_modes(old, one_pass, old_general=None, every=10.0):
             runs["one"] = lambda tr: kernel_sweep(one_pass, b, tr, v)
         if old_general is not None:
             runs["old general"] = lambda tr: general_sweep_with(old_general, g, tr, v)
+        if prev_general is not None:
+            runs["prev general"] = lambda tr: general_sweep_with(prev_general, g, tr, v)
         times = {}
         for name, run in runs.items():
             run(trains[0])  # compile / load the cache
@@ -218,12 +223,16 @@ def cost_in_modes(old, one_pass, old_general=None, every=10.0):
                 t = (time.process_time() - t0) / (len(trains) * v.size)
                 times[name] = min(times.get(name, math.inf), t)
         base = base if M > 1 else times["new"]
+        pg = times.get("prev general", math.nan)
+        base_g = base_g if M > 1 else (times["general"], pg)
         o = times.get("old", math.nan)
         p = times.get("one", math.nan)
         og = times.get("old general", math.nan)
         print(f"| {M} | {steps:.0f} | {1e3 * times['new']:.3f} ms | {1e3 * p:.3f} ms | {1e3 * o:.3f} ms | "
               f"{1e3 * times['general']:.3f} ms | {1e3 * og:.3f} ms | {times['new'] / p:.2f} | "
-              f"{times['new'] / o:.2f} | {times['new'] / base:.2f} | {times['general'] / og:.2f} |")
+              f"{times['new'] / o:.2f} | {times['new'] / base:.2f} | {times['general'] / og:.2f} | "
+              f"{1e3 * pg:.3f} ms | {times['general'] / pg:.2f} | {times['general'] / base_g[0]:.2f} | "
+              f"{pg / base_g[1]:.2f} |")
         sys.stdout.flush()
     numba.set_num_threads(available)
 
@@ -365,7 +374,8 @@ def main():
         print(f"(kernels of {OLD_COMMIT} / {ONE_PASS_COMMIT} not available from git: their columns are left out)")
     if args.only in (None, "cost"):
         old_general = old_general_kernels()
-        cost_in_modes(old, one_pass, old_general, args.cost_every)
+        cost_in_modes(old, one_pass, old_general, args.cost_every,
+                      old_general_kernels(PREVIOUS_GENERAL_COMMIT))
     if args.only in (None, "torsion"):
         torsion(one_pass)
     if args.only is None:

@@ -203,8 +203,9 @@ def test_non_sine_structures_against_dop853(make):
 
 
 @pytest.mark.slow
-def test_general_path_converges_at_fourth_order_as_the_step_halves():
-    """Cubic Hermite forcing: the history error against DOP853 falls ~16x per halving of h."""
+def test_general_path_converges_at_sixth_order_as_the_step_halves():
+    """Quintic Hermite forcing: the history error against DOP853 falls ~64x per halving of h (down
+    to the reference's own error, about 2e-11 here)."""
     s = TwoSpans(15.0, 12000.0, 1.2e10, 3, 0.02)
     tr = AxleTrain("t", [0.0, 2.5, 15.0, 17.5], [170e3, 170e3, 150e3, 150e3])
     V, x = 300 / 3.6, 0.4 * s.length
@@ -212,7 +213,7 @@ def test_general_path_converges_at_fourth_order_as_the_step_halves():
     table = ml.shape_table(s)
     t_end = ml.analysis_duration(s, tr, V)
     phi = s.shapes(np.array([x]))[0]
-    n_out = 50
+    n_out = 25
     tg = np.linspace(0.0, t_end, n_out + 1)
     q, _, _ = modal_ivp(s, tr, V, tg)
     ref = q @ phi
@@ -224,8 +225,10 @@ def test_general_path_converges_at_fourth_order_as_the_step_halves():
                           n_out * sub, sub, rec, np.zeros(5))
         errors.append(np.abs(rec[:, 0] - ref).max() / np.abs(ref).max())
     ratios = np.array(errors[:-1]) / np.array(errors[1:])
-    assert errors[0] > 1e-7  # the coarsest step is really coarse
-    assert np.all(ratios > 10.0), (errors, ratios)
+    assert errors[0] > 1e-6  # the coarsest step is really coarse
+    # 2^6 = 64 once asymptotic (measured 32, 79, 34 down to the reference's floor); cubic: 16
+    assert np.all(ratios > 25.0) and ratios.max() > 50.0, (errors, ratios)
+    assert errors[-1] < 1e-10, errors
 
 
 def _windowed_exact_maxima(b, train, V, dt=20e-6):
@@ -320,9 +323,10 @@ def test_coincident_axles_equal_one_axle_of_their_summed_load(offset, split):
 
 def test_interval_bound_holds_over_the_exact_solution_inside_the_interval():
     """The split grid's bound of a row over an interval (low modes: Hermite bound plus
-    interpolation error; high modes: free-vibration amplitude plus the particular cubic's bound)
+    interpolation error; high modes: free-vibration amplitude plus the particular quintic's bound)
     is at least every value of the exact in-interval solution sampled 4001 times, for values and
-    accelerations, and not vacuous (within 50x of the largest sample, random states and forcing)."""
+    accelerations, and not vacuous (within 50x of the largest sample, random states and a forcing
+    ``A cos(W t + c)`` that the forcing step resolves, ``W h <= 0.41``)."""
     k = ml._get_general_kernels()
     s = TwoSpans(15.0, 12000.0, 1.2e10, 5, 0.02)
     w, z = s.omegas.astype(float), s.dampings.astype(float)
@@ -336,12 +340,15 @@ def test_interval_bound_holds_over_the_exact_solution_inside_the_interval():
         for _ in range(20):
             scale = 1e-3 * w**2
             q0, qd0 = rng.normal(size=M) * 1e-3, rng.normal(size=M) * 1e-3 * w
-            f0, f1 = rng.normal(size=M) * scale, rng.normal(size=M) * scale
-            fd0, fd1 = rng.normal(size=M) * scale / h, rng.normal(size=M) * scale / h
-            cf, pp = np.zeros((M, 4)), np.zeros((M, 4))
-            k._poly_coefficients(h, f0, fd0, f1, fd1, w, z, cf, pp)
+            # a forcing the step resolves: A cos(W t + c) with W h <= 0.41 (k V h of the quintic bound)
+            amp_f, W, c = rng.normal(size=M) * scale, rng.uniform(0.0, 0.41 / h, M), rng.uniform(0, 6.3, M)
+            F0, F1 = (np.array([amp_f * np.cos(W * t + c), -amp_f * W * np.sin(W * t + c),
+                                -amp_f * W**2 * np.cos(W * t + c)]) for t in (0.0, h))
+            cf, pp = np.zeros((M, 6)), np.zeros((M, 6))
+            k._poly_coefficients(h, F0, F1, w, z, cf, pp, 0)
             A0, A1 = np.zeros((M, 5)), np.zeros((M, 5))
-            k._derivatives(q0, qd0, f0, fd0, cf, w, z, A0)
+            for i in range(M):
+                k._derivatives(q0[i], qd0[i], F0[0, i], F0[1, i], F0[2, i], w, z, A0, i)
             taus = np.linspace(0.0, h, 4001)
             Q = np.zeros((taus.size, M))
             QA = np.zeros((taus.size, M))
@@ -356,7 +363,8 @@ def test_interval_bound_holds_over_the_exact_solution_inside_the_interval():
                 A1[i, 1] = qd
                 A1[i, 3] = fd - 2 * z[i] * w[i] * QA[-1, i] - w[i] ** 2 * qd
             bnd = np.zeros(3)
-            k._interval_bound(h, q0, qd0, pp, A0, A1, R, R.shape[0], low, w, z, wd, np.zeros((M, 2)), bnd)
+            k._interval_bound(h, q0, qd0, pp, A0, A1, R, R.shape[0], low, w, z, wd, np.zeros((M, 2)),
+                              bnd, M)
             top = np.abs(Q @ R.T).max(), np.abs(QA @ R.T).max()
             for kind in (0, 1):
                 assert top[kind] <= bnd[kind], (h, kind, top[kind], bnd[kind])
@@ -366,8 +374,9 @@ def test_interval_bound_holds_over_the_exact_solution_inside_the_interval():
 @pytest.mark.slow
 def test_split_grid_at_ten_modes_keeps_the_maxima_of_the_exact_solution():
     """10 sine modes through the general path at speeds where the coarse grid applies (the
-    forcing's and mode 1's step at least twice the highest mode's): maxima within 5e-6 below and
-    5e-4 above the closed form sampled every 20 us around each peak (HSLM-A1 and A10)."""
+    low modes' forcing step and mode 1's at least twice the fine step) and the high modes are
+    advanced in sub-intervals of their own forcing step: maxima within 5e-6 below and 5e-4 above
+    the closed form sampled every 20 us around each peak (HSLM-A1 and A10)."""
     k = ml._get_general_kernels()
     b = Bridge(span=25.0, mass_per_length=22000.0, frequency=6.0, damping=0.01, modes=10)
     g = SineShapes(b)
@@ -375,9 +384,11 @@ def test_split_grid_at_ten_modes_keeps_the_maxima_of_the_exact_solution():
     keep = ml._active(g.shapes(np.array([12.5])))
     table = ml.shape_table(g, keep)
     f = g.frequencies[keep]
-    for V in v:  # the split applies at these speeds
-        h_c = min(k._COARSE_FORCING * table.step_length / V, 1 / (6 * f[f <= 2 * f[0]].max()))
-        assert h_c >= k._SPLIT * min(table.step_length / V, 1 / (6 * f.max()))
+    low = f <= 2 * f[0]
+    for V in v:  # the split applies at these speeds, the high modes in sub-intervals
+        h_c = min(k._COARSE_FORCING * table.mode_steps[low].min() / V, 1 / (6 * f[low].max()))
+        assert h_c >= k._SPLIT * min(table.mode_steps.min() / V, 1 / (6 * f.max()))
+        assert h_c > table.mode_steps[~low].min() / V
     for n in (1, 10):
         tr = hslm_a(n)
         dg, ag = ml.sweep_maxima(g, tr, v)
@@ -385,3 +396,58 @@ def test_split_grid_at_ten_modes_keeps_the_maxima_of_the_exact_solution():
             d_ref, a_ref = _windowed_exact_maxima(b, tr, V)
             assert -5e-6 <= dg[j] / d_ref - 1 <= 5e-4
             assert -5e-6 <= ag[j] / a_ref - 1 <= 5e-4
+
+
+def test_quintic_forcing_table_reads_the_shapes_and_their_curvature():
+    """The table (values, slopes, curvatures per node, quintic Hermite) against the exact shapes of
+    a two-span deck at off-node points: phi within 1e-12, phi' within 1e-10 and phi'' within 1e-8
+    of each mode's largest value (read through the forcing of one unit axle: f = phi / M,
+    f' = V phi' / M, f'' = V^2 phi'' / M)."""
+    k = ml._get_general_kernels()
+    s = TwoSpans(15.0, 12000.0, 1.2e10, 5, 0.02)
+    table = ml.shape_table(s)
+    V = 40.0
+    x = np.linspace(0.013, s.length - 0.013, 997)
+    exact = [s.shapes(x), V * s.shape_slopes(x), V**2 * s.shape_curvatures(x)]
+    got = np.zeros((3, x.size, s.modes))
+    F = np.zeros((3, s.modes))
+    pos, load = np.zeros(1), np.ones(1)
+    for j, xj in enumerate(x):
+        k._forcing(xj / V, xj / V, V, pos, load, 0, *table.arrays(), 0, F)
+        got[:, j] = F * s.modal_masses
+    for d, tol in enumerate((1e-12, 1e-10, 1e-8)):  # measured 3e-13, 2e-11, 3e-9
+        err = np.abs(got[d] - exact[d]).max(axis=0) / np.abs(exact[d]).max(axis=0)
+        assert err.max() < tol, (d, err)
+
+
+@pytest.mark.slow
+def test_per_mode_forcing_step_converges_to_the_closed_form_as_the_step_falls():
+    """Three sine modes through the general path at 300-420 km/h, where mode 3 runs in sub-intervals
+    of its own forcing step inside mode 1's grid: scaling every mode's forcing step by 2.5, 1.6
+    and 1 (forcing bound (k V h)^6 / 46080: 244, 17 and 1 times 1e-7), the maxima approach the
+    closed-form recurrence of the sine path, to within 5e-6 at the default step."""
+    k = ml._get_general_kernels()
+    b = Bridge(span=25.0, mass_per_length=22000.0, frequency=6.0, damping=0.01, modes=3)
+    g = SineShapes(b)
+    v = np.array([300.0, 360.0, 420.0]) / 3.6
+    rows = g.shapes(np.array([12.5]))
+    keep = ml._active(rows)
+    table = ml.shape_table(g, keep)
+    f = g.frequencies[keep]
+    assert table.mode_steps[1] / v.min() < 1 / (6 * f[0])  # mode 3 is sub-stepped
+    errors = []
+    for scale in (2.5, 1.6, 1.0):
+        worst = 0.0
+        for n in (1, 10):
+            tr = hslm_a(n)
+            d, a = ml.sweep_maxima(b, tr, v)
+            out = np.zeros((v.size, 5))
+            k.general_sweep_serial(v, tr.positions.astype(float), tr.loads.astype(float),
+                                   g.omegas[keep].copy(), g.dampings[keep].copy(),
+                                   np.ascontiguousarray(rows[:, keep]), 1, *table.arrays(),
+                                   2.0 / g.first_frequency, scale * table.mode_steps,
+                                   float(f.max()), 6, out)
+            worst = max(worst, np.abs(out[:, 0] / d - 1).max(), np.abs(out[:, 1] / a - 1).max())
+        errors.append(worst)
+    assert errors[-1] < 5e-6, errors
+    assert errors[0] > errors[-1], errors
