@@ -840,19 +840,25 @@ def general_passage_maxima(speed, positions, loads, omegas, zetas, R, n_out, seg
     """Maxima over one passage of the linear outputs ``R @ q``, any mode shapes, into ``res``
     (as :func:`general_passage`), sampled finely only where the maxima may be.
 
-    Fine step ``h_f``: the forcing's ``h_force_vl / V`` and ``spp`` samples per period of the
-    highest mode (:func:`general_steps`). Where the step of the forcing and of the low modes
-    (up to :data:`_LOW` times the lowest frequency), ``h_c``, is at least :data:`_SPLIT` times
-    longer, the passage is first advanced on ``h_c`` (split at the events; the same exact
-    propagation under the same quintic forcing, whose step is at most :data:`_COARSE_FORCING`
-    of its bound): every end is sampled (exact values) and every interval longer than ``h_f``
-    gets a rigorous bound of every row (:func:`_interval_bound`); shorter ones are searched at
-    once. Then the kept intervals are sampled on ``h_f`` from the exact solution inside them
-    (only their end forcing is evaluated again, :func:`_refine`), in descending order of their
-    bound relative to the largest estimate, and only where the bound reaches ``1 -``
-    :data:`_MARGIN` of the estimate at that moment (branch and bound: an interval below cannot
-    hold a value within the margin of the maximum); candidates and their exact location as in
-    :func:`general_passage`. Otherwise :func:`general_passage`.
+    ``mode_steps[i]`` [m]: the distance the train may travel in one step of mode ``i``'s forcing
+    (its own wavenumber ``k_i``, ``(k_i V h)^6 / 46080`` at the forcing tolerance). Fine step
+    ``h_f``: every mode's forcing step and ``spp`` samples per period of the highest mode
+    (:func:`general_steps`). The low modes (the leading ones up to :data:`_LOW` times the lowest
+    frequency) set the coarse step ``h_c``: their own forcing step and ``spp`` samples per period
+    of the highest of them. Where ``h_c`` is at least :data:`_SPLIT` times ``h_f``, the passage is
+    first advanced on ``h_c`` (split at the events): the low modes under the quintic of the
+    interval's ends, the high modes in equal sub-intervals of at most their own forcing step
+    (:func:`_high_modes`; so every mode's forcing keeps its error bound and mode 1 is not
+    sampled at the step of mode M's wavenumber). Every end is sampled (exact values) and every
+    interval longer than ``h_f`` gets a rigorous bound of every row (:func:`_interval_bound`; the
+    high modes by their largest amplitude over their sub-intervals); shorter ones are searched
+    at once. Then the kept intervals are sampled on ``h_f`` from the exact solution inside them,
+    in pieces of every mode's forcing step (:func:`_refine`; the forcing evaluated again at the
+    pieces' ends: a model of the same error bound as pass 1's, which the bound's margin covers),
+    in descending order of their bound relative to the largest estimate, and only where the
+    bound reaches ``1 -`` :data:`_MARGIN` of the estimate at that moment (branch and bound: an
+    interval below cannot hold a value within the margin of the maximum); candidates and their
+    exact location as in :func:`general_passage`. Otherwise :func:`general_passage` on ``h_f``.
     """
     M = omegas.size
     nr = R.shape[0]

@@ -61,8 +61,9 @@ amplitudes ``e``).
 
 Cost: the fine sampling is needed only in the intervals whose bound reaches the maxima, so a
 passage costs about the grid of the low modes times ``M`` plus those intervals (the sine path:
-3 modes 1.45x one mode, 25 modes 43x; the general path's step also follows the forcing of the
-highest mode's wavenumber). The cost estimate counts the fine grid, on the safe side. Sweeps run
+3 modes 1.45x one mode, 25 modes 43x; on the general path each mode's forcing keeps its own
+step, from its own wavenumber: the high modes run in sub-intervals of it inside the low modes'
+grid). The cost estimate counts the fine grid, on the safe side. Sweeps run
 on one thread below :data:`PARALLEL_WORK` mode-steps per thread, where threads were measured not
 to pay.
 
