@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
+import inspect
 import math
 import os
 import subprocess
@@ -45,6 +46,8 @@ OLD_COMMIT = "720383b"
 """The fast path the issue measured (maxima read on the grid, biased low)."""
 OLD_GENERAL_COMMIT = "c571fce"
 """The general path before its coarse grid (every sample on the highest mode's grid)."""
+PREVIOUS_GENERAL_COMMIT = "7f0d435"
+"""The general path with cubic Hermite forcing on the highest mode's wavenumber (before gencost3)."""
 ONE_PASS_COMMIT = "6f512ae"
 """The exact-maxima kernel read in one pass (candidates within a margin of the estimates)."""
 
@@ -66,21 +69,21 @@ def old_kernels(commit=OLD_COMMIT):
     return mod
 
 
-def old_general_kernels():
-    """The general path at :data:`OLD_GENERAL_COMMIT`, compiled from git (None when unavailable)."""
+def old_general_kernels(commit=OLD_GENERAL_COMMIT):
+    """The general path at ``commit``, compiled from git (None when unavailable)."""
     try:
         src = subprocess.run(
             ["git", "-C", HERE, "show",
-             f"{OLD_GENERAL_COMMIT}:src/trainbridge/solvers/_general_load_kernels.py"],
+             f"{commit}:src/trainbridge/solvers/_general_load_kernels.py"],
             capture_output=True, check=True, text=True).stdout
     except (OSError, subprocess.CalledProcessError):
         return None
     src = src.replace("from ._extrema_kernels", "from trainbridge.solvers._extrema_kernels")
     src = src.replace("cache=True", "cache=False")
-    path = os.path.join(tempfile.mkdtemp(), "old_general_load_kernels.py")
+    path = os.path.join(tempfile.mkdtemp(), f"general_load_kernels_{commit}.py")
     with open(path, "w") as fh:
         fh.write(src)
-    spec = importlib.util.spec_from_file_location("old_general_load_kernels", path)
+    spec = importlib.util.spec_from_file_location(f"general_load_kernels_{commit}", path)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     return mod
@@ -91,14 +94,23 @@ def general_sweep_with(kernels, structure, train, speeds):
     rows = ml._output_shape(structure, None)[None, :]
     keep = ml._active(rows)
     table = ml.shape_table(structure, keep)
+    arrays, step = table.arrays(), table.mode_steps
+    if "tab_ddphi" not in inspect.signature(kernels.general_sweep_serial.py_func).parameters:
+        # a kernel of cubic Hermite forcing: its own table (values and slopes, k dx = 0.02) and step
+        saved, ml.TABLE_RESOLUTION = ml.TABLE_RESOLUTION, 0.02
+        try:
+            table = ml.shape_table(structure, keep)
+        finally:
+            ml.TABLE_RESOLUTION = saved
+        arrays, step = table.arrays()[:7], (384.0 * ml.FORCING_TOLERANCE) ** 0.25 / table.wavenumber
     omegas = np.ascontiguousarray(np.asarray(structure.omegas, float)[keep])
     out = np.zeros((speeds.size, 5))
     kernels.general_sweep_serial(
         np.ascontiguousarray(speeds, float), np.ascontiguousarray(train.positions, float),
         np.ascontiguousarray(train.loads, float), omegas,
         np.ascontiguousarray(np.asarray(structure.dampings, float)[keep]),
-        np.ascontiguousarray(rows[:, keep]), 1, *table.arrays(), 2.0 / structure.first_frequency,
-        table.step_length, float(omegas.max() / (2 * math.pi)), 6, out)
+        np.ascontiguousarray(rows[:, keep]), 1, *arrays, 2.0 / structure.first_frequency,
+        step, float(omegas.max() / (2 * math.pi)), 6, out)
     return out[:, 0], out[:, 1]
 
 
@@ -164,21 +176,24 @@ def accuracy(args, old, old_general=None):
         sys.stdout.flush()
 
 
-def cost_in_modes(old, one_pass, old_general=None, every=10.0):
+def cost_in_modes(old, one_pass, old_general=None, every=10.0, prev_general=None):
     import numba
 
     print("\n## cost in modes (one thread, CPU time per passage, best of 3 interleaved; 10 HSLM-A x "
           f"100-420 km/h every {every:g} km/h, midspan)")
     print(f"| modes | fine steps per passage (mean) | sine path | one-pass kernel ({ONE_PASS_COMMIT}) | "
           f"previous path ({OLD_COMMIT}) | general path | general path ({OLD_GENERAL_COMMIT}) | sine/one-pass | "
-          "sine/previous | sine/(1 mode) | general/previous general |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+          "sine/previous | sine/(1 mode) | general/previous general | "
+          f"general path ({PREVIOUS_GENERAL_COMMIT}) | general/{PREVIOUS_GENERAL_COMMIT} | general/(1 mode) | "
+          f"{PREVIOUS_GENERAL_COMMIT}/(1 mode) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     v = np.arange(100.0, 420.1, every) / 3.6
     trains = [hslm_a(n) for n in range(1, 11)]
     k = ml._get_kernels()
     available = numba.get_num_threads()
     numba.set_num_threads(1)
     base = math.nan
+    base_g = (math.nan, math.nan)
     for M in (1, 3, 10, 25):
         b = fig1(M)
         g = SineShapes(b)
@@ -195,6 +210,8 @@ def cost_in_modes(old, one_pass, old_general=None, every=10.0):
             runs["one"] = lambda tr: kernel_sweep(one_pass, b, tr, v)
         if old_general is not None:
             runs["old general"] = lambda tr: general_sweep_with(old_general, g, tr, v)
+        if prev_general is not None:
+            runs["prev general"] = lambda tr: general_sweep_with(prev_general, g, tr, v)
         times = {}
         for name, run in runs.items():
             run(trains[0])  # compile / load the cache
@@ -206,12 +223,16 @@ def cost_in_modes(old, one_pass, old_general=None, every=10.0):
                 t = (time.process_time() - t0) / (len(trains) * v.size)
                 times[name] = min(times.get(name, math.inf), t)
         base = base if M > 1 else times["new"]
+        pg = times.get("prev general", math.nan)
+        base_g = base_g if M > 1 else (times["general"], pg)
         o = times.get("old", math.nan)
         p = times.get("one", math.nan)
         og = times.get("old general", math.nan)
         print(f"| {M} | {steps:.0f} | {1e3 * times['new']:.3f} ms | {1e3 * p:.3f} ms | {1e3 * o:.3f} ms | "
               f"{1e3 * times['general']:.3f} ms | {1e3 * og:.3f} ms | {times['new'] / p:.2f} | "
-              f"{times['new'] / o:.2f} | {times['new'] / base:.2f} | {times['general'] / og:.2f} |")
+              f"{times['new'] / o:.2f} | {times['new'] / base:.2f} | {times['general'] / og:.2f} | "
+              f"{1e3 * pg:.3f} ms | {times['general'] / pg:.2f} | {times['general'] / base_g[0]:.2f} | "
+              f"{pg / base_g[1]:.2f} |")
         sys.stdout.flush()
     numba.set_num_threads(available)
 
@@ -353,7 +374,8 @@ def main():
         print(f"(kernels of {OLD_COMMIT} / {ONE_PASS_COMMIT} not available from git: their columns are left out)")
     if args.only in (None, "cost"):
         old_general = old_general_kernels()
-        cost_in_modes(old, one_pass, old_general, args.cost_every)
+        cost_in_modes(old, one_pass, old_general, args.cost_every,
+                      old_general_kernels(PREVIOUS_GENERAL_COMMIT))
     if args.only in (None, "torsion"):
         torsion(one_pass)
     if args.only is None:

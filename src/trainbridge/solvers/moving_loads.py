@@ -24,16 +24,16 @@ sample to sample (the exit of an axle jumps the forcing's quadrature by
 ``(-1)^i``).
 
 Any other shapes (``sine_span`` None): :func:`sweep_maxima` and
-:func:`simulate` advance each mode exactly under the cubic Hermite
-interpolant in time of its forcing, built from the exact ``f_i`` and
-``f_i'`` at the ends of every step; steps are split wherever an axle crosses
-a support (where shapes may have kinks). The interpolation error is at most
-``h^4/384 max|d4 f_i/dt4| <= (k V h)^4/384`` of the forcing, ``k`` the
+:func:`simulate` advance each mode exactly under the quintic Hermite
+interpolant in time of its forcing, built from the exact ``f_i``, ``f_i'``
+and ``f_i''`` at the ends of every step; steps are split wherever an axle
+crosses a support (where shapes may have kinks). The interpolation error is at
+most ``h^6/46080 max|d6 f_i/dt6| <= (k V h)^6/46080`` of the forcing, ``k`` the
 largest shape wavenumber ``sqrt(max|phi''|/max|phi|)`` (:class:`ShapeTable`);
 ``h`` is chosen so that this bound is :data:`FORCING_TOLERANCE`. Measured on
 sines through this path: maxima within 5e-6 of the closed form (tests).
-Shapes are read from a table of values and slopes per support-to-support
-segment, interpolated by cubic Hermite polynomials (``(k dx)^4/384 = 4e-10``).
+Shapes are read from a table of values, slopes and curvatures per
+support-to-support segment, interpolated by quintic Hermite polynomials.
 
 Maxima (both paths): exact samples on a grid that follows the low modes and
 at every event, and per interval a rigorous bound of each output (cubic Hermite
@@ -61,8 +61,9 @@ amplitudes ``e``).
 
 Cost: the fine sampling is needed only in the intervals whose bound reaches the maxima, so a
 passage costs about the grid of the low modes times ``M`` plus those intervals (the sine path:
-3 modes 1.45x one mode, 25 modes 43x; the general path's step also follows the forcing of the
-highest mode's wavenumber). The cost estimate counts the fine grid, on the safe side. Sweeps run
+3 modes 1.45x one mode, 25 modes 43x; on the general path each mode's forcing keeps its own
+step, from its own wavenumber: the high modes run in sub-intervals of it inside the low modes'
+grid). The cost estimate counts the fine grid, on the safe side. Sweeps run
 on one thread below :data:`PARALLEL_WORK` mode-steps per thread, where threads were measured not
 to pay.
 
@@ -91,10 +92,12 @@ HISTORY_SAMPLES_PER_PERIOD = 40
 """Default samples per period of the fastest component for time histories."""
 
 FORCING_TOLERANCE = 1e-7
-"""Any shapes: bound ``(k V h)^4 / 384`` on the cubic Hermite forcing error, relative to the forcing."""
+"""Any shapes: bound ``(k V h)^6 / 46080`` on the quintic Hermite forcing error, relative to the forcing."""
 
-TABLE_RESOLUTION = 0.02
-"""Any shapes: ``k dx`` of the shape table (Hermite error ``(k dx)^4/384 = 4e-10`` of the shape)."""
+TABLE_RESOLUTION = 0.05
+"""Any shapes: ``k dx`` of the shape table (quintic Hermite error ``(k dx)^6/46080 = 3e-13`` of the
+shape; measured on a two-span deck: 3e-13 of the values, 2e-11 of the slopes, 3e-9 of the
+curvatures)."""
 
 PARALLEL_WORK = 1.0e6
 """Mode-steps of work per thread below which a sweep runs on one thread (measured, see docs/benchmarks.md)."""
@@ -159,10 +162,11 @@ class ShapeTable:
 
     Segments run between consecutive supports (where shapes may have kinks);
     each is cut into ``seg_n`` equal cells of ``seg_dx`` [m]; node ``seg_off[s]
-    + c`` of ``tab_phi``/``tab_dphi`` holds ``phi_i / M_i`` [1/kg] and
-    ``phi_i' / M_i`` [1/(kg m)]. ``wavenumber`` [1/m] is the largest
+    + c`` of ``tab_phi``/``tab_dphi``/``tab_ddphi`` holds ``phi_i / M_i`` [1/kg],
+    ``phi_i' / M_i`` [1/(kg m)] and ``phi_i'' / M_i`` [1/(kg m^2)]. ``wavenumber`` [1/m] is the largest
     ``sqrt(max|phi_i''| / max|phi_i|)``; ``step_length`` [m] the distance a
-    train may travel in one step for the forcing bound :data:`FORCING_TOLERANCE`.
+    train may travel in one step for the forcing bound :data:`FORCING_TOLERANCE`,
+    ``mode_steps`` [m] the same per mode from its own wavenumber.
     """
 
     seg_a: np.ndarray
@@ -172,13 +176,15 @@ class ShapeTable:
     seg_off: np.ndarray
     tab_phi: np.ndarray
     tab_dphi: np.ndarray
+    tab_ddphi: np.ndarray
     wavenumber: float
     step_length: float
+    mode_steps: np.ndarray
 
     def arrays(self) -> tuple:
         """The arrays in the order the kernels take them."""
         return (self.seg_a, self.seg_b, self.seg_dx, self.seg_n, self.seg_off, self.tab_phi,
-                self.tab_dphi)
+                self.tab_dphi, self.tab_ddphi)
 
 
 def _inside(a: float, b: float, n: int) -> np.ndarray:
@@ -205,16 +211,22 @@ def shape_table(structure, keep=None) -> ShapeTable:
         x = _inside(a, b, n_pre)
         peak = np.maximum(peak, np.abs(structure.shapes(x)[:, keep]).max(axis=0))
         curv = np.maximum(curv, np.abs(structure.shape_curvatures(x)[:, keep]).max(axis=0))
-    k = float(np.sqrt(curv / np.maximum(peak, 1e-300)).max())
-    k = max(k, math.pi / L)
+    k_modes = np.maximum(np.sqrt(curv / np.maximum(peak, 1e-300)), math.pi / L)
+    k = float(k_modes.max())
     seg_n = np.array([max(16, int(math.ceil((b - a) * k / TABLE_RESOLUTION)))
                       for a, b in zip(sup[:-1], sup[1:])], dtype=np.int64)
     seg_off = np.concatenate([[0], np.cumsum(seg_n + 1)[:-1]]).astype(np.int64)
-    phis, slopes = [], []
+    phis, slopes, curvatures = [], [], []
     for a, b, n in zip(sup[:-1], sup[1:], seg_n):
         x = _inside(a, b, int(n))
-        phis.append(structure.shapes(x)[:, keep] / masses)
-        slopes.append(structure.shape_slopes(x)[:, keep] / masses)
+        # read at x, carried back to the node by Taylor (the end nodes lie 1e-10 of the segment
+        # inside it: read as they were, the offset shows in the curvature divided by dx^2)
+        d = (np.linspace(a, b, int(n) + 1) - x)[:, None]
+        phi, dphi, ddphi = (np.asarray(f(x), dtype=float)[:, keep] / masses for f in
+                            (structure.shapes, structure.shape_slopes, structure.shape_curvatures))
+        phis.append(phi + d * dphi + 0.5 * d * d * ddphi)
+        slopes.append(dphi + d * ddphi)
+        curvatures.append(ddphi)
     return ShapeTable(
         seg_a=np.ascontiguousarray(sup[:-1]),
         seg_b=np.ascontiguousarray(sup[1:]),
@@ -223,8 +235,10 @@ def shape_table(structure, keep=None) -> ShapeTable:
         seg_off=seg_off,
         tab_phi=np.ascontiguousarray(np.vstack(phis)),
         tab_dphi=np.ascontiguousarray(np.vstack(slopes)),
+        tab_ddphi=np.ascontiguousarray(np.vstack(curvatures)),
         wavenumber=k,
-        step_length=(384.0 * FORCING_TOLERANCE) ** 0.25 / k,
+        step_length=(46080.0 * FORCING_TOLERANCE) ** (1.0 / 6.0) / k,
+        mode_steps=np.ascontiguousarray((46080.0 * FORCING_TOLERANCE) ** (1.0 / 6.0) / k_modes),
     )
 
 
@@ -577,7 +591,7 @@ def sweep_outputs(structure, train, speeds, rows, twist=None,
     for s in v:
         t_end = analysis_duration(structure, train, s)
         steps += k.general_steps(s, t_end, table.step_length, f_free, spp)
-    args = (v, pos, loads, omegas, zetas, R, n_out, *table.arrays(), tail, table.step_length,
+    args = (v, pos, loads, omegas, zetas, R, n_out, *table.arrays(), tail, table.mode_steps,
             f_free, spp, out)
     _run(k.general_sweep_serial, k.general_sweep_parallel, 3 * steps * work_rows, v.size, args)
     return out
