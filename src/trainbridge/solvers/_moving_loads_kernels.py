@@ -351,7 +351,7 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
     E = _transitions(w, z, wd, W, dt)
     Ef = _transitions(w, z, wd, W, hsub)
     Et = np.empty((M, 6))
-    ext = np.empty((M, 2))
+    ext = np.empty((M, 3))  # per mode: the terms of |w|, |w''| and the twist bounds
     # ---- pass 1: the exact solution on the grid and at every event; a bound per interval
     cap = n_steps + 2 * n_ax + 2
     ST = np.empty((cap + 1, M, 4))  # state at the start of every interval (right-hand limit)
@@ -362,12 +362,28 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
         for i in range(M):
             rmax[i] = max(rmax[i], abs(R[r, i]))
     has_tw = nr > n_out
+    tcol = np.empty(M, dtype=np.int64)  # the modes the twist rows read (the torsion modes)
+    ntc = 0
+    wtw = 1e300
+    for i in range(M):
+        if rmax[i] > 0.0:
+            tcol[ntc] = i
+            ntc += 1
+            wtw = min(wtw, w[i])
+    # the twist rows sample the modes up to _LOW times their own lowest (not the deck's lowest)
+    lowtw = np.empty(M, dtype=np.bool_)
+    outm = np.zeros(M, dtype=np.bool_)  # modes some output row reads (their w'' is needed)
+    for i in range(M):
+        lowtw[i] = low[i] or w[i] <= _LOW * wtw * (1.0 + 1e-9)
+        for r in range(n_out):
+            outm[i] = outm[i] or R[r, i] != 0.0
     X = np.zeros((M, 4))
     D = np.zeros((M, 2))
     pl = np.zeros((nr, 4))  # per row at the interval's start: low-mode y, y', y'', y'''
     few_tw = nr - n_out <= _FEW_TWIST  # twist rows sampled in pass 1, each with its own bound
     mx = np.zeros(3)
     arg = np.zeros(2, dtype=np.int64)
+    tw_kept = True  # pl holds the twist rows at the interval's start
     nint = 0
     tc = 0.0
     ie = 0
@@ -437,19 +453,25 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
             else:
                 X[i, 0], X[i, 1], X[i, 2], X[i, 3] = _prop(q, qd, u, v, w[i], z[i], wd[i], W[i],
                                                            al[i], be[i], h)
-            qa, qj, _ = _derivs(X[i, 0], X[i, 1], X[i, 2], X[i, 3], w[i], z[i], W[i])
-            D[i, 0] = qa
-            D[i, 1] = qj
+            if outm[i]:
+                qa, qj, _ = _derivs(X[i, 0], X[i, 1], X[i, 2], X[i, 3], w[i], z[i], W[i])
+                D[i, 0] = qa
+                D[i, 1] = qj
             w2 = w[i] * w[i]
             W2 = W[i] * W[i]
+            e0 = e4 * (w2 * w2 * C + W2 * W2 * Dm)
             if low[i]:
-                a0 = e4 * (w2 * w2 * C + W2 * W2 * Dm)
+                a0 = e0
                 a1 = e4 * (w2 * w2 * w2 * C + W2 * W2 * W2 * Dm)
-                bq = max(abs(q), abs(X[i, 0])) + (4.0 / 27.0) * h * (abs(qd) + abs(X[i, 1])) + a0
             else:
                 a0 = C + Dm
                 a1 = w2 * C + W2 * Dm
-                bq = a0
+            if lowtw[i]:
+                bq = max(abs(q), abs(X[i, 0])) + (4.0 / 27.0) * h * (abs(qd) + abs(X[i, 1])) + e0
+                ext[i, 2] = e0
+            else:
+                bq = C + Dm
+                ext[i, 2] = bq
             b_tw += rmax[i] * bq
             ext[i, 0] = a0  # the high modes' amplitudes, the low modes' interpolation errors
             ext[i, 1] = a1
@@ -490,26 +512,55 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
             pl[r, 3] = l3
         B[nint, 0] = b0
         B[nint, 1] = b1
-        if few_tw:
+        if has_tw and few_tw and b_tw >= mx[2]:
+            # the rows only where the common bound can reach the largest twist sampled so far
+            # (it only grows); their values at the start from the stored state if not kept
+            if not tw_kept:
+                for r in range(n_out, nr):
+                    l0 = 0.0
+                    l1 = 0.0
+                    for j in range(ntc):
+                        i = tcol[j]
+                        if lowtw[i]:
+                            c = R[r, i]
+                            l0 += c * ST[nint, i, 0]
+                            l1 += c * ST[nint, i, 1]
+                    pl[r, 0] = l0
+                    pl[r, 1] = l1
+            tw_kept = True
             bt = 0.0
             for r in range(n_out, nr):
                 f0 = 0.0
                 l0 = 0.0
                 l1 = 0.0
                 x0 = 0.0
-                for i in range(M):
+                for j in range(ntc):
+                    i = tcol[j]
                     c = R[r, i]
                     f0 += c * X[i, 0]
-                    x0 += abs(c) * ext[i, 0]
-                    if low[i]:
+                    x0 += abs(c) * ext[i, 2]
+                    if lowtw[i]:
                         l0 += c * X[i, 0]
                         l1 += c * X[i, 1]
                 if abs(f0) > mx[2]:
                     mx[2] = abs(f0)
-                bt = max(bt, max(abs(pl[r, 0]), abs(l0)) + (4.0 / 27.0) * h * (abs(pl[r, 1]) + abs(l1)) + x0)
+                y0 = pl[r, 0]
+                m0 = pl[r, 1]
+                br = max(abs(y0), abs(l0)) + (4.0 / 27.0) * h * (abs(m0) + abs(l1)) + x0
+                if br >= mx[2]:  # the largest |value| of the Hermite cubic, its interpolation error
+                    nroot, _, v1, _, v2 = _hermite2(h, y0, m0, l0, l1)
+                    pm = max(abs(y0), abs(l0))
+                    if nroot > 0:
+                        pm = max(pm, v1)
+                    if nroot > 1:
+                        pm = max(pm, v2)
+                    br = min(br, pm * (1.0 + 1e-12) + x0)
+                bt = max(bt, br)
                 pl[r, 0] = l0
                 pl[r, 1] = l1
-            B[nint, 2] = bt
+            B[nint, 2] = min(b_tw, bt)
+        else:
+            tw_kept = False
         nint += 1
         tc = t1
     # ---- pass 2: intervals whose bound can reach the maxima, in decreasing order of the bound
@@ -531,7 +582,7 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
             if part == 0:
                 if B[n, 0] >= mx[0] or B[n, 1] >= mx[1]:
                     ncand += 1
-            elif B[n, 2] > 0.0:
+            elif B[n, 2] > 0.0 and B[n, 2] >= mx[2]:
                 ncand += 1
         cand = np.empty(ncand, dtype=np.int64)
         key = np.empty(ncand)
@@ -542,7 +593,7 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
                     cand[k] = n
                     key[k] = -max(B[n, 0] / max(mx[0], 1e-300), B[n, 1] / max(mx[1], 1e-300))
                     k += 1
-            elif B[n, 2] > 0.0:
+            elif B[n, 2] > 0.0 and B[n, 2] >= mx[2]:
                 cand[k] = n
                 key[k] = -B[n, 2]
                 k += 1
