@@ -11,7 +11,8 @@ trains, 100-420 km/h. Every ratio is measured in the same process:
 * cost in modes: CPU time per passage of the sine path, of the one-pass exact-maxima kernel
   (6f512ae) and of the previous path for 1, 3, 10, 25 modes, and of the general path before its
   coarse grid (c571fce);
-* torsion: the deck twist's cost (2 bending + 2 torsion modes against four bending modes);
+* torsion: the deck twist's cost (2 bending + 2 torsion modes against four bending modes, and
+  four bending modes read at 5 more points), against the kernel before sinetwist (7f0d435);
 * threads: wall time of 25- and 321-speed sweeps on one thread, on all threads, and as chosen;
 * any structure: a two-span deck (2 x 15 m, exact Euler-Bernoulli modes, 4 modes) against
   scipy ``solve_ivp`` (DOP853, rtol 1e-11) on the same modal equations: time and maxima.
@@ -47,6 +48,8 @@ OLD_GENERAL_COMMIT = "c571fce"
 """The general path before its coarse grid (every sample on the highest mode's grid)."""
 ONE_PASS_COMMIT = "6f512ae"
 """The exact-maxima kernel read in one pass (candidates within a margin of the estimates)."""
+BEFORE_NEST_COMMIT = "7f0d435"
+"""The two-pass sine kernel before the lazy twist rows and the nested refinement (sinetwist)."""
 
 
 def old_kernels(commit=OLD_COMMIT):
@@ -57,6 +60,7 @@ def old_kernels(commit=OLD_COMMIT):
             capture_output=True, check=True, text=True).stdout
     except (OSError, subprocess.CalledProcessError):
         return None
+    src = src.replace("from ._extrema_kernels", "from trainbridge.solvers._extrema_kernels")
     path = os.path.join(tempfile.mkdtemp(), f"kernels_{commit}.py")
     with open(path, "w") as fh:
         fh.write(src)
@@ -164,21 +168,23 @@ def accuracy(args, old, old_general=None):
         sys.stdout.flush()
 
 
-def cost_in_modes(old, one_pass, old_general=None, every=10.0):
+def cost_in_modes(old, one_pass, old_general=None, every=10.0, before=None):
     import numba
 
     print("\n## cost in modes (one thread, CPU time per passage, best of 3 interleaved; 10 HSLM-A x "
           f"100-420 km/h every {every:g} km/h, midspan)")
     print(f"| modes | fine steps per passage (mean) | sine path | one-pass kernel ({ONE_PASS_COMMIT}) | "
           f"previous path ({OLD_COMMIT}) | general path | general path ({OLD_GENERAL_COMMIT}) | sine/one-pass | "
-          "sine/previous | sine/(1 mode) | general/previous general |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+          f"sine/previous | sine/(1 mode) | general/previous general | sine path ({BEFORE_NEST_COMMIT}) | "
+          f"sine/({BEFORE_NEST_COMMIT}) | ({BEFORE_NEST_COMMIT})/(1 mode) | max rel. diff of the maxima |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     v = np.arange(100.0, 420.1, every) / 3.6
     trains = [hslm_a(n) for n in range(1, 11)]
     k = ml._get_kernels()
     available = numba.get_num_threads()
     numba.set_num_threads(1)
     base = math.nan
+    base_b = math.nan
     for M in (1, 3, 10, 25):
         b = fig1(M)
         g = SineShapes(b)
@@ -195,6 +201,8 @@ def cost_in_modes(old, one_pass, old_general=None, every=10.0):
             runs["one"] = lambda tr: kernel_sweep(one_pass, b, tr, v)
         if old_general is not None:
             runs["old general"] = lambda tr: general_sweep_with(old_general, g, tr, v)
+        if before is not None:
+            runs["before"] = lambda tr: kernel_sweep(before, b, tr, v)
         times = {}
         for name, run in runs.items():
             run(trains[0])  # compile / load the cache
@@ -206,12 +214,20 @@ def cost_in_modes(old, one_pass, old_general=None, every=10.0):
                 t = (time.process_time() - t0) / (len(trains) * v.size)
                 times[name] = min(times.get(name, math.inf), t)
         base = base if M > 1 else times["new"]
+        base_b = base_b if M > 1 else times.get("before", math.nan)
+        diff = math.nan
+        if before is not None:
+            got = np.array([ml.sweep_maxima(b, tr, v) for tr in trains])
+            ref = np.array([kernel_sweep(before, b, tr, v) for tr in trains])
+            diff = float(np.max(np.abs(got / ref - 1.0)))
+        tb = times.get("before", math.nan)
         o = times.get("old", math.nan)
         p = times.get("one", math.nan)
         og = times.get("old general", math.nan)
         print(f"| {M} | {steps:.0f} | {1e3 * times['new']:.3f} ms | {1e3 * p:.3f} ms | {1e3 * o:.3f} ms | "
               f"{1e3 * times['general']:.3f} ms | {1e3 * og:.3f} ms | {times['new'] / p:.2f} | "
-              f"{times['new'] / o:.2f} | {times['new'] / base:.2f} | {times['general'] / og:.2f} |")
+              f"{times['new'] / o:.2f} | {times['new'] / base:.2f} | {times['general'] / og:.2f} | "
+              f"{1e3 * tb:.3f} ms | {times['new'] / tb:.2f} | {tb / base_b:.2f} | {diff:.1e} |")
         sys.stdout.flush()
     numba.set_num_threads(available)
 
@@ -229,8 +245,9 @@ def kernel_sweep(mod, structure, train, speeds, rows=None, twist=None):
     return out[:, 0], out[:, 1]
 
 
-def torsion(one_pass):
-    """Cost of the deck twist: 2 bending + 2 torsion modes against four bending modes."""
+def torsion(one_pass, before=None):
+    """Cost of the deck twist: 2 bending + 2 torsion modes against four bending modes, and four
+    bending modes read at 5 more points (what an extra output costs on a bending-only deck)."""
     import numba
 
     from trainbridge.io.case import parse_case
@@ -248,15 +265,26 @@ def torsion(one_pass):
     rows = output_matrix(deck, c.options)
     every, governing = twist_matrix(deck), twist_rows(deck)
     bending = fig1(4)
+    six = bending.shapes(np.array([12.5, 9.0, 10.0, 11.0, 14.0, 15.0]))
     v = np.arange(100.0, 420.1, 10.0) / 3.6
     trains = [hslm_a(n) for n in range(1, 11)]
     k = ml._get_kernels()
     runs = {
         "four bending modes": lambda tr: kernel_sweep(k, bending, tr, v),
+        "four bending modes, 5 more points (6 rows)": lambda tr: kernel_sweep(k, bending, tr, v, six),
         "2 + 2 modes, no twist read": lambda tr: kernel_sweep(k, deck, tr, v, rows),
         f"2 + 2 modes, twist: the {governing.shape[0]} governing rows": lambda tr: kernel_sweep(k, deck, tr, v, rows, governing),
         f"2 + 2 modes, twist: all {every.shape[0]} rows": lambda tr: kernel_sweep(k, deck, tr, v, rows, every),
     }
+    if before is not None:
+        tag = f"before ({BEFORE_NEST_COMMIT})"
+        runs[f"{tag}: four bending modes"] = lambda tr: kernel_sweep(before, bending, tr, v)
+        runs[f"{tag}: four bending modes, 5 more points"] = lambda tr: kernel_sweep(before, bending, tr, v, six)
+        runs[f"{tag}: 2 + 2 modes, no twist read"] = lambda tr: kernel_sweep(before, deck, tr, v, rows)
+        runs[f"{tag}: 2 + 2 modes, twist: the {governing.shape[0]} governing rows"] = (
+            lambda tr: kernel_sweep(before, deck, tr, v, rows, governing))
+        runs[f"{tag}: 2 + 2 modes, twist: all {every.shape[0]} rows"] = (
+            lambda tr: kernel_sweep(before, deck, tr, v, rows, every))
     if one_pass is not None:
         runs[f"one-pass kernel ({ONE_PASS_COMMIT}), all {every.shape[0]} rows"] = (
             lambda tr: kernel_sweep(one_pass, deck, tr, v, rows, every))
@@ -273,10 +301,25 @@ def torsion(one_pass):
             times[name] = min(times.get(name, math.inf), (time.process_time() - t0) / (len(trains) * v.size))
     numba.set_num_threads(available)
     base = times["four bending modes"]
-    print("| case | per passage | / four bending modes |")
+    base_b = times.get(f"before ({BEFORE_NEST_COMMIT}): four bending modes", math.nan)
+    print("| case | per passage | / four bending modes (same kernel) |")
     print("|---|---|---|")
     for name, t in times.items():
-        print(f"| {name} | {1e3 * t:.3f} ms | {t / base:.2f} |")
+        ref = base_b if name.startswith("before") else base
+        print(f"| {name} | {1e3 * t:.3f} ms | {t / ref:.2f} |")
+    if before is not None:
+        def three(kern, tw):
+            saved = ml._get_kernels
+            ml._get_kernels = lambda: kern
+            try:
+                return np.array([ml.sweep_outputs(deck, tr, v, rows, tw)[:, :3] for tr in trains])
+            finally:
+                ml._get_kernels = saved
+        for label, tw in (("governing rows", governing), ("all rows", every)):
+            got, ref = three(k, tw), three(before, tw)
+            diff = np.max(np.abs(got - ref) / np.maximum(np.abs(ref), 1e-300), axis=(0, 1))
+            print(f"max rel. diff against {BEFORE_NEST_COMMIT} ({label}, {got.shape[0] * got.shape[1]} "
+                  f"passages): w {diff[0]:.1e}, w'' {diff[1]:.1e}, twist {diff[2]:.1e}")
     sys.stdout.flush()
 
 
@@ -349,13 +392,14 @@ def main():
     print(f"machine: {os.cpu_count()} cores; load average {os.getloadavg()[0]:.2f}")
     old = old_kernels()
     one_pass = old_kernels(ONE_PASS_COMMIT)
+    before = old_kernels(BEFORE_NEST_COMMIT)
     if old is None or one_pass is None:
         print(f"(kernels of {OLD_COMMIT} / {ONE_PASS_COMMIT} not available from git: their columns are left out)")
     if args.only in (None, "cost"):
         old_general = old_general_kernels()
-        cost_in_modes(old, one_pass, old_general, args.cost_every)
+        cost_in_modes(old, one_pass, old_general, args.cost_every, before)
     if args.only in (None, "torsion"):
-        torsion(one_pass)
+        torsion(one_pass, before)
     if args.only is None:
         threads()
         any_structure()

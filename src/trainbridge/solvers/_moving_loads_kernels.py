@@ -25,7 +25,11 @@ slopes: velocity for ``w``, jerk for ``w''``), plus its interpolation error
 a mode is a damped free vibration ``Re(C exp(lambda t))``, ``|lambda| = omega``, plus a harmonic
 ``Re(D exp(i Omega t))``, so ``|q^(k)| <= omega^k |C| + Omega^k |D|`` over the whole interval
 (:func:`_amplitudes`). The twist rows get one common bound, the triangle inequality over the
-modes with each mode's largest coefficient.
+modes with each mode's largest coefficient; only where it can reach the largest twist sampled so
+far (which only grows) are the rows themselves sampled and bounded, each by the largest value of
+its Hermite cubic plus the interpolation error. The twist rows read the torsion modes only and
+sample those up to :data:`_LOW` times the lowest *torsion* frequency (on a simply supported deck
+both torsion modes of two), not the deck's lowest.
 
 **Pass 2** takes the intervals in decreasing order of their bounds. An interval whose bound is
 below the largest exact value found so far cannot hold the maximum and is skipped; the others are
@@ -33,7 +37,10 @@ sampled at the step of the highest mode (:func:`_refine`), and in every sub-inte
 bound can reach the maximum the interior extrema of the Hermite interpolant are located on the
 **exact** solution by Newton iterations on its derivative (:func:`_locate`). Every value taken is
 a value of the exact solution: the maxima are never above the exact ones, and a maximum is missed
-only if Newton started at the Hermite extremum does not reach it.
+only if Newton started at the Hermite extremum does not reach it. An interval of many fine steps
+(at least :data:`_NEST` squared: many modes) is refined in two levels (:func:`_refine_nested`):
+about ``sqrt`` of them intermediate steps bound it on the modes they resolve, the others by their
+amplitudes, and only the intermediate steps whose bound can reach the maximum are sampled finely.
 
 The grid: with sine modes the frequencies grow as ``i^2``. The grid follows the low modes
 (:data:`_LOW`) when the highest mode would need :data:`_SPLIT` times more points; the others
@@ -59,6 +66,8 @@ _LOW = 2.0
 bounded by their amplitudes and sampled finely only where they may reach the maxima."""
 _SPLIT = 1.5
 """The split applies when the fine grid has at least this many points per coarse one."""
+_NEST = 4
+"""An interval of at least this squared many fine steps is refined in two levels (nested grids)."""
 _FEW_TWIST = 16
 """Up to this many twist rows are sampled in the first pass, each with its own bound; more share
 one bound (the triangle inequality over the modes) and are sampled in the second pass only."""
@@ -290,6 +299,109 @@ def _refine(X0, hf, ns, r0, r1, n_out, need, w, z, wd, W, al, be, R, Et, Xs, Xe,
             prow[r, 1] = a1
             prow[r, 2] = a2
             prow[r, 3] = a3
+
+
+@njit(cache=True)
+def _refine_nested(X0, h, ns, hsub, spp, n_out, need, w, z, wd, W, al, be, R, EA, Et, XA, XB, LA, PA,
+                   Xs, Xe, Dd, amp, prow, erow, mx, arg):
+    """The output rows over an interval without events that needs ``ns`` fine steps, in two levels:
+    ``na ~ sqrt(ns)`` intermediate steps sampled on the modes they resolve (``omega h_a <= 2 pi /
+    spp``; the others by their amplitudes from the start state ``X0``: without events a mode's free
+    amplitude only decays and its harmonic's is constant), then the fine sampling (:func:`_refine`)
+    only of the intermediate steps whose bound can reach the maximum. Every intermediate sample is
+    an exact value (all modes are advanced). ``XA``, ``XB``, ``LA`` (M, 3), ``PA`` (rows, 6): scratch."""
+    M = w.size
+    na = int(math.ceil(math.sqrt(ns)))
+    ha = h / na
+    nf = max(1, int(math.ceil(ha / hsub - 1e-9)))
+    hf = ha / nf
+    _fill_transitions(w, z, wd, W, ha, EA)
+    _fill_transitions(w, z, wd, W, hf, Et)
+    wcut = 2.0 * math.pi / (spp * ha)
+    e4 = ha ** 4 / 384.0
+    for i in range(M):
+        C, Dm = _amplitudes(X0[i, 0], X0[i, 1], X0[i, 2], X0[i, 3], w[i], z[i], wd[i], W[i], al[i], be[i])
+        w2 = w[i] * w[i]
+        W2 = W[i] * W[i]
+        if max(w[i], W[i]) <= wcut:  # resolved: sampled, with the Hermite interpolation error
+            LA[i, 0] = e4 * (w2 * w2 * C + W2 * W2 * Dm)
+            LA[i, 1] = e4 * (w2 * w2 * w2 * C + W2 * W2 * W2 * Dm)
+            LA[i, 2] = 1.0
+        else:
+            LA[i, 0] = C + Dm
+            LA[i, 1] = w2 * C + W2 * Dm
+            LA[i, 2] = 0.0
+        for k in range(4):
+            XA[i, k] = X0[i, k]
+    for r in range(n_out):  # per row: the resolved y, y', y'', y-jerk at the step's start, bound terms
+        a0 = 0.0
+        a1 = 0.0
+        a2 = 0.0
+        a3 = 0.0
+        x0 = 0.0
+        x1 = 0.0
+        for i in range(M):
+            c = R[r, i]
+            x0 += abs(c) * LA[i, 0]
+            x1 += abs(c) * LA[i, 1]
+            if LA[i, 2] != 0.0:
+                qa, qj, _ = _derivs(XA[i, 0], XA[i, 1], XA[i, 2], XA[i, 3], w[i], z[i], W[i])
+                a0 += c * XA[i, 0]
+                a1 += c * XA[i, 1]
+                a2 += c * qa
+                a3 += c * qj
+        PA[r, 0] = a0
+        PA[r, 1] = a1
+        PA[r, 2] = a2
+        PA[r, 3] = a3
+        PA[r, 4] = x0
+        PA[r, 5] = x1
+    for s in range(na):
+        for i in range(M):
+            nq, nv, nu, nw = _step(XA[i, 0], XA[i, 1], XA[i, 2], XA[i, 3], EA[i, 0], EA[i, 1], EA[i, 2],
+                                   EA[i, 3], EA[i, 4], EA[i, 5], al[i], be[i], W[i])
+            XB[i, 0] = nq
+            XB[i, 1] = nv
+            XB[i, 2] = nu
+            XB[i, 3] = nw
+        deep = False
+        for r in range(n_out):
+            a0 = 0.0
+            a1 = 0.0
+            a2 = 0.0
+            a3 = 0.0
+            f0 = 0.0
+            f2 = 0.0
+            for i in range(M):
+                c = R[r, i]
+                qa, qj, _ = _derivs(XB[i, 0], XB[i, 1], XB[i, 2], XB[i, 3], w[i], z[i], W[i])
+                f0 += c * XB[i, 0]
+                f2 += c * qa
+                if LA[i, 2] != 0.0:
+                    a0 += c * XB[i, 0]
+                    a1 += c * XB[i, 1]
+                    a2 += c * qa
+                    a3 += c * qj
+            if need[0] and abs(f0) > mx[0]:  # exact samples
+                mx[0] = abs(f0)
+                arg[0] = r
+            if need[1] and abs(f2) > mx[1]:
+                mx[1] = abs(f2)
+                arg[1] = r
+            b0 = max(abs(PA[r, 0]), abs(a0)) + (4.0 / 27.0) * ha * (abs(PA[r, 1]) + abs(a1)) + PA[r, 4]
+            b1 = max(abs(PA[r, 2]), abs(a2)) + (4.0 / 27.0) * ha * (abs(PA[r, 3]) + abs(a3)) + PA[r, 5]
+            if (need[0] and b0 >= mx[0]) or (need[1] and b1 >= mx[1]):
+                deep = True
+            PA[r, 0] = a0
+            PA[r, 1] = a1
+            PA[r, 2] = a2
+            PA[r, 3] = a3
+        if deep:
+            _refine(XA, hf, nf, 0, n_out, n_out, need, w, z, wd, W, al, be, R, Et, Xs, Xe, Dd, amp, prow,
+                    erow, mx, arg)
+        for i in range(M):
+            for k in range(4):
+                XA[i, k] = XB[i, k]
 
 
 @njit(cache=True)
@@ -572,6 +684,11 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
     prow = np.empty((nr, 4))
     erow = np.empty((nr, 2))
     need = np.zeros(3, dtype=np.bool_)
+    EA = np.empty((M, 6))
+    XA = np.empty((M, 4))
+    XB = np.empty((M, 4))
+    LA = np.empty((M, 3))
+    PA = np.empty((max(n_out, 1), 6))
     for part in range(2):
         if part == 1 and not has_tw:
             break
@@ -618,6 +735,10 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
                 r1 = nr
             h = H[n]
             ns = max(1, int(math.ceil(h / hsub - 1e-9))) if split else 1
+            if part == 0 and ns >= _NEST * _NEST:
+                _refine_nested(ST[n], h, ns, hsub, spp, n_out, need, w, z, wd, W, al, be, R, EA, Et, XA, XB,
+                               LA, PA, Xs, Xe, Dd, amp, prow, erow, mx, arg)
+                continue
             hf = h / ns
             if abs(hf - hsub) <= 1e-12 * hsub:
                 for i in range(M):
