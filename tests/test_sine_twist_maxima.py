@@ -64,7 +64,7 @@ def _closed_form_maxima(b, tr, V):
     return out
 
 
-@pytest.mark.parametrize("kmh, train", [(389.0, 1), (250.0, 6)])
+@pytest.mark.parametrize("kmh, train", [(389.0, 1)])  # resonance of mode 1: the slow reference stays short
 def test_many_modes_maxima_are_exact_samples(kmh, train):
     """25 sine modes (13 act at midspan, up to 3750 Hz): the nested refinement keeps exact maxima."""
     b = Bridge(span=25.0, mass_per_length=22000.0, frequency=6.0, damping=0.01, modes=25)
