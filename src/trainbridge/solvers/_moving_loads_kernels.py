@@ -25,7 +25,11 @@ slopes: velocity for ``w``, jerk for ``w''``), plus its interpolation error
 a mode is a damped free vibration ``Re(C exp(lambda t))``, ``|lambda| = omega``, plus a harmonic
 ``Re(D exp(i Omega t))``, so ``|q^(k)| <= omega^k |C| + Omega^k |D|`` over the whole interval
 (:func:`_amplitudes`). The twist rows get one common bound, the triangle inequality over the
-modes with each mode's largest coefficient.
+modes with each mode's largest coefficient; only where it can reach the largest twist sampled so
+far (which only grows) are the rows themselves sampled and bounded, each by the largest value of
+its Hermite cubic plus the interpolation error. The twist rows read the torsion modes only and
+sample those up to :data:`_LOW` times the lowest *torsion* frequency (on a simply supported deck
+both torsion modes of two), not the deck's lowest.
 
 **Pass 2** takes the intervals in decreasing order of their bounds. An interval whose bound is
 below the largest exact value found so far cannot hold the maximum and is skipped; the others are
@@ -33,7 +37,10 @@ sampled at the step of the highest mode (:func:`_refine`), and in every sub-inte
 bound can reach the maximum the interior extrema of the Hermite interpolant are located on the
 **exact** solution by Newton iterations on its derivative (:func:`_locate`). Every value taken is
 a value of the exact solution: the maxima are never above the exact ones, and a maximum is missed
-only if Newton started at the Hermite extremum does not reach it.
+only if Newton started at the Hermite extremum does not reach it. An interval of many fine steps
+(at least :data:`_NEST` squared: many modes) is refined in two levels (:func:`_refine_nested`):
+about ``sqrt`` of them intermediate steps bound it on the modes they resolve, the others by their
+amplitudes, and only the intermediate steps whose bound can reach the maximum are sampled finely.
 
 The grid: with sine modes the frequencies grow as ``i^2``. The grid follows the low modes
 (:data:`_LOW`) when the highest mode would need :data:`_SPLIT` times more points; the others
@@ -59,6 +66,8 @@ _LOW = 2.0
 bounded by their amplitudes and sampled finely only where they may reach the maxima."""
 _SPLIT = 1.5
 """The split applies when the fine grid has at least this many points per coarse one."""
+_NEST = 4
+"""An interval of at least this squared many fine steps is refined in two levels (nested grids)."""
 _FEW_TWIST = 16
 """Up to this many twist rows are sampled in the first pass, each with its own bound; more share
 one bound (the triangle inequality over the modes) and are sampled in the second pass only."""
@@ -293,6 +302,109 @@ def _refine(X0, hf, ns, r0, r1, n_out, need, w, z, wd, W, al, be, R, Et, Xs, Xe,
 
 
 @njit(cache=True)
+def _refine_nested(X0, h, ns, hsub, spp, n_out, need, w, z, wd, W, al, be, R, EA, Et, XA, XB, LA, PA,
+                   Xs, Xe, Dd, amp, prow, erow, mx, arg):
+    """The output rows over an interval without events that needs ``ns`` fine steps, in two levels:
+    ``na ~ sqrt(ns)`` intermediate steps sampled on the modes they resolve (``omega h_a <= 2 pi /
+    spp``; the others by their amplitudes from the start state ``X0``: without events a mode's free
+    amplitude only decays and its harmonic's is constant), then the fine sampling (:func:`_refine`)
+    only of the intermediate steps whose bound can reach the maximum. Every intermediate sample is
+    an exact value (all modes are advanced). ``XA``, ``XB``, ``LA`` (M, 3), ``PA`` (rows, 6): scratch."""
+    M = w.size
+    na = int(math.ceil(math.sqrt(ns)))
+    ha = h / na
+    nf = max(1, int(math.ceil(ha / hsub - 1e-9)))
+    hf = ha / nf
+    _fill_transitions(w, z, wd, W, ha, EA)
+    _fill_transitions(w, z, wd, W, hf, Et)
+    wcut = 2.0 * math.pi / (spp * ha)
+    e4 = ha ** 4 / 384.0
+    for i in range(M):
+        C, Dm = _amplitudes(X0[i, 0], X0[i, 1], X0[i, 2], X0[i, 3], w[i], z[i], wd[i], W[i], al[i], be[i])
+        w2 = w[i] * w[i]
+        W2 = W[i] * W[i]
+        if max(w[i], W[i]) <= wcut:  # resolved: sampled, with the Hermite interpolation error
+            LA[i, 0] = e4 * (w2 * w2 * C + W2 * W2 * Dm)
+            LA[i, 1] = e4 * (w2 * w2 * w2 * C + W2 * W2 * W2 * Dm)
+            LA[i, 2] = 1.0
+        else:
+            LA[i, 0] = C + Dm
+            LA[i, 1] = w2 * C + W2 * Dm
+            LA[i, 2] = 0.0
+        for k in range(4):
+            XA[i, k] = X0[i, k]
+    for r in range(n_out):  # per row: the resolved y, y', y'', y-jerk at the step's start, bound terms
+        a0 = 0.0
+        a1 = 0.0
+        a2 = 0.0
+        a3 = 0.0
+        x0 = 0.0
+        x1 = 0.0
+        for i in range(M):
+            c = R[r, i]
+            x0 += abs(c) * LA[i, 0]
+            x1 += abs(c) * LA[i, 1]
+            if LA[i, 2] != 0.0:
+                qa, qj, _ = _derivs(XA[i, 0], XA[i, 1], XA[i, 2], XA[i, 3], w[i], z[i], W[i])
+                a0 += c * XA[i, 0]
+                a1 += c * XA[i, 1]
+                a2 += c * qa
+                a3 += c * qj
+        PA[r, 0] = a0
+        PA[r, 1] = a1
+        PA[r, 2] = a2
+        PA[r, 3] = a3
+        PA[r, 4] = x0
+        PA[r, 5] = x1
+    for s in range(na):
+        for i in range(M):
+            nq, nv, nu, nw = _step(XA[i, 0], XA[i, 1], XA[i, 2], XA[i, 3], EA[i, 0], EA[i, 1], EA[i, 2],
+                                   EA[i, 3], EA[i, 4], EA[i, 5], al[i], be[i], W[i])
+            XB[i, 0] = nq
+            XB[i, 1] = nv
+            XB[i, 2] = nu
+            XB[i, 3] = nw
+        deep = False
+        for r in range(n_out):
+            a0 = 0.0
+            a1 = 0.0
+            a2 = 0.0
+            a3 = 0.0
+            f0 = 0.0
+            f2 = 0.0
+            for i in range(M):
+                c = R[r, i]
+                qa, qj, _ = _derivs(XB[i, 0], XB[i, 1], XB[i, 2], XB[i, 3], w[i], z[i], W[i])
+                f0 += c * XB[i, 0]
+                f2 += c * qa
+                if LA[i, 2] != 0.0:
+                    a0 += c * XB[i, 0]
+                    a1 += c * XB[i, 1]
+                    a2 += c * qa
+                    a3 += c * qj
+            if need[0] and abs(f0) > mx[0]:  # exact samples
+                mx[0] = abs(f0)
+                arg[0] = r
+            if need[1] and abs(f2) > mx[1]:
+                mx[1] = abs(f2)
+                arg[1] = r
+            b0 = max(abs(PA[r, 0]), abs(a0)) + (4.0 / 27.0) * ha * (abs(PA[r, 1]) + abs(a1)) + PA[r, 4]
+            b1 = max(abs(PA[r, 2]), abs(a2)) + (4.0 / 27.0) * ha * (abs(PA[r, 3]) + abs(a3)) + PA[r, 5]
+            if (need[0] and b0 >= mx[0]) or (need[1] and b1 >= mx[1]):
+                deep = True
+            PA[r, 0] = a0
+            PA[r, 1] = a1
+            PA[r, 2] = a2
+            PA[r, 3] = a3
+        if deep:
+            _refine(XA, hf, nf, 0, n_out, n_out, need, w, z, wd, W, al, be, R, Et, Xs, Xe, Dd, amp, prow,
+                    erow, mx, arg)
+        for i in range(M):
+            for k in range(4):
+                XA[i, k] = XB[i, k]
+
+
+@njit(cache=True)
 def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, zetas, R, n_out,
                         tail, spp, res):
     """Maxima over one passage of the linear outputs ``R @ q`` of sine modes, into ``res``.
@@ -351,7 +463,7 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
     E = _transitions(w, z, wd, W, dt)
     Ef = _transitions(w, z, wd, W, hsub)
     Et = np.empty((M, 6))
-    ext = np.empty((M, 2))
+    ext = np.empty((M, 3))  # per mode: the terms of |w|, |w''| and the twist bounds
     # ---- pass 1: the exact solution on the grid and at every event; a bound per interval
     cap = n_steps + 2 * n_ax + 2
     ST = np.empty((cap + 1, M, 4))  # state at the start of every interval (right-hand limit)
@@ -362,12 +474,28 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
         for i in range(M):
             rmax[i] = max(rmax[i], abs(R[r, i]))
     has_tw = nr > n_out
+    tcol = np.empty(M, dtype=np.int64)  # the modes the twist rows read (the torsion modes)
+    ntc = 0
+    wtw = 1e300
+    for i in range(M):
+        if rmax[i] > 0.0:
+            tcol[ntc] = i
+            ntc += 1
+            wtw = min(wtw, w[i])
+    # the twist rows sample the modes up to _LOW times their own lowest (not the deck's lowest)
+    lowtw = np.empty(M, dtype=np.bool_)
+    outm = np.zeros(M, dtype=np.bool_)  # modes some output row reads (their w'' is needed)
+    for i in range(M):
+        lowtw[i] = low[i] or w[i] <= _LOW * wtw * (1.0 + 1e-9)
+        for r in range(n_out):
+            outm[i] = outm[i] or R[r, i] != 0.0
     X = np.zeros((M, 4))
     D = np.zeros((M, 2))
     pl = np.zeros((nr, 4))  # per row at the interval's start: low-mode y, y', y'', y'''
     few_tw = nr - n_out <= _FEW_TWIST  # twist rows sampled in pass 1, each with its own bound
     mx = np.zeros(3)
     arg = np.zeros(2, dtype=np.int64)
+    tw_kept = True  # pl holds the twist rows at the interval's start
     nint = 0
     tc = 0.0
     ie = 0
@@ -437,19 +565,25 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
             else:
                 X[i, 0], X[i, 1], X[i, 2], X[i, 3] = _prop(q, qd, u, v, w[i], z[i], wd[i], W[i],
                                                            al[i], be[i], h)
-            qa, qj, _ = _derivs(X[i, 0], X[i, 1], X[i, 2], X[i, 3], w[i], z[i], W[i])
-            D[i, 0] = qa
-            D[i, 1] = qj
+            if outm[i]:
+                qa, qj, _ = _derivs(X[i, 0], X[i, 1], X[i, 2], X[i, 3], w[i], z[i], W[i])
+                D[i, 0] = qa
+                D[i, 1] = qj
             w2 = w[i] * w[i]
             W2 = W[i] * W[i]
+            e0 = e4 * (w2 * w2 * C + W2 * W2 * Dm)
             if low[i]:
-                a0 = e4 * (w2 * w2 * C + W2 * W2 * Dm)
+                a0 = e0
                 a1 = e4 * (w2 * w2 * w2 * C + W2 * W2 * W2 * Dm)
-                bq = max(abs(q), abs(X[i, 0])) + (4.0 / 27.0) * h * (abs(qd) + abs(X[i, 1])) + a0
             else:
                 a0 = C + Dm
                 a1 = w2 * C + W2 * Dm
-                bq = a0
+            if lowtw[i]:
+                bq = max(abs(q), abs(X[i, 0])) + (4.0 / 27.0) * h * (abs(qd) + abs(X[i, 1])) + e0
+                ext[i, 2] = e0
+            else:
+                bq = C + Dm
+                ext[i, 2] = bq
             b_tw += rmax[i] * bq
             ext[i, 0] = a0  # the high modes' amplitudes, the low modes' interpolation errors
             ext[i, 1] = a1
@@ -490,26 +624,55 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
             pl[r, 3] = l3
         B[nint, 0] = b0
         B[nint, 1] = b1
-        if few_tw:
+        if has_tw and few_tw and b_tw >= mx[2]:
+            # the rows only where the common bound can reach the largest twist sampled so far
+            # (it only grows); their values at the start from the stored state if not kept
+            if not tw_kept:
+                for r in range(n_out, nr):
+                    l0 = 0.0
+                    l1 = 0.0
+                    for j in range(ntc):
+                        i = tcol[j]
+                        if lowtw[i]:
+                            c = R[r, i]
+                            l0 += c * ST[nint, i, 0]
+                            l1 += c * ST[nint, i, 1]
+                    pl[r, 0] = l0
+                    pl[r, 1] = l1
+            tw_kept = True
             bt = 0.0
             for r in range(n_out, nr):
                 f0 = 0.0
                 l0 = 0.0
                 l1 = 0.0
                 x0 = 0.0
-                for i in range(M):
+                for j in range(ntc):
+                    i = tcol[j]
                     c = R[r, i]
                     f0 += c * X[i, 0]
-                    x0 += abs(c) * ext[i, 0]
-                    if low[i]:
+                    x0 += abs(c) * ext[i, 2]
+                    if lowtw[i]:
                         l0 += c * X[i, 0]
                         l1 += c * X[i, 1]
                 if abs(f0) > mx[2]:
                     mx[2] = abs(f0)
-                bt = max(bt, max(abs(pl[r, 0]), abs(l0)) + (4.0 / 27.0) * h * (abs(pl[r, 1]) + abs(l1)) + x0)
+                y0 = pl[r, 0]
+                m0 = pl[r, 1]
+                br = max(abs(y0), abs(l0)) + (4.0 / 27.0) * h * (abs(m0) + abs(l1)) + x0
+                if br >= mx[2]:  # the largest |value| of the Hermite cubic, its interpolation error
+                    nroot, _, v1, _, v2 = _hermite2(h, y0, m0, l0, l1)
+                    pm = max(abs(y0), abs(l0))
+                    if nroot > 0:
+                        pm = max(pm, v1)
+                    if nroot > 1:
+                        pm = max(pm, v2)
+                    br = min(br, pm * (1.0 + 1e-12) + x0)
+                bt = max(bt, br)
                 pl[r, 0] = l0
                 pl[r, 1] = l1
-            B[nint, 2] = bt
+            B[nint, 2] = min(b_tw, bt)
+        else:
+            tw_kept = False
         nint += 1
         tc = t1
     # ---- pass 2: intervals whose bound can reach the maxima, in decreasing order of the bound
@@ -521,6 +684,11 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
     prow = np.empty((nr, 4))
     erow = np.empty((nr, 2))
     need = np.zeros(3, dtype=np.bool_)
+    EA = np.empty((M, 6))
+    XA = np.empty((M, 4))
+    XB = np.empty((M, 4))
+    LA = np.empty((M, 3))
+    PA = np.empty((max(n_out, 1), 6))
     for part in range(2):
         if part == 1 and not has_tw:
             break
@@ -531,7 +699,7 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
             if part == 0:
                 if B[n, 0] >= mx[0] or B[n, 1] >= mx[1]:
                     ncand += 1
-            elif B[n, 2] > 0.0:
+            elif B[n, 2] > 0.0 and B[n, 2] >= mx[2]:
                 ncand += 1
         cand = np.empty(ncand, dtype=np.int64)
         key = np.empty(ncand)
@@ -542,7 +710,7 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
                     cand[k] = n
                     key[k] = -max(B[n, 0] / max(mx[0], 1e-300), B[n, 1] / max(mx[1], 1e-300))
                     k += 1
-            elif B[n, 2] > 0.0:
+            elif B[n, 2] > 0.0 and B[n, 2] >= mx[2]:
                 cand[k] = n
                 key[k] = -B[n, 2]
                 k += 1
@@ -567,6 +735,10 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
                 r1 = nr
             h = H[n]
             ns = max(1, int(math.ceil(h / hsub - 1e-9))) if split else 1
+            if part == 0 and ns >= _NEST * _NEST:
+                _refine_nested(ST[n], h, ns, hsub, spp, n_out, need, w, z, wd, W, al, be, R, EA, Et, XA, XB,
+                               LA, PA, Xs, Xe, Dd, amp, prow, erow, mx, arg)
+                continue
             hf = h / ns
             if abs(hf - hsub) <= 1e-12 * hsub:
                 for i in range(M):
