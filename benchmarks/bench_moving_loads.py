@@ -12,7 +12,7 @@ trains, 100-420 km/h. Every ratio is measured in the same process:
   (6f512ae) and of the previous path for 1, 3, 10, 25 modes, and of the general path before its
   coarse grid (c571fce);
 * torsion: the deck twist's cost (2 bending + 2 torsion modes against four bending modes, and
-  four bending modes read at 5 more points), against the kernel before sinetwist (7f0d435);
+  four bending modes read at 5 more points), against the kernel before the lazy twist rows (7f0d435);
 * threads: wall time of 25- and 321-speed sweeps on one thread, on all threads, and as chosen;
 * any structure: a two-span deck (2 x 15 m, exact Euler-Bernoulli modes, 4 modes) against
   scipy ``solve_ivp`` (DOP853, rtol 1e-11) on the same modal equations: time and maxima.
@@ -48,11 +48,11 @@ OLD_COMMIT = "720383b"
 OLD_GENERAL_COMMIT = "c571fce"
 """The general path before its coarse grid (every sample on the highest mode's grid)."""
 PREVIOUS_GENERAL_COMMIT = "7f0d435"
-"""The general path with cubic Hermite forcing on the highest mode's wavenumber (before gencost3)."""
+"""The general path with cubic Hermite forcing on the highest mode's wavenumber (before the quintic forcing)."""
 ONE_PASS_COMMIT = "6f512ae"
 """The exact-maxima kernel read in one pass (candidates within a margin of the estimates)."""
 BEFORE_NEST_COMMIT = "7f0d435"
-"""The two-pass sine kernel before the lazy twist rows and the nested refinement (sinetwist)."""
+"""The two-pass sine kernel before the lazy twist rows and the nested refinement."""
 
 
 def old_kernels(commit=OLD_COMMIT):
