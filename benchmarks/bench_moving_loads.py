@@ -17,7 +17,7 @@ trains, 100-420 km/h. Every ratio is measured in the same process:
 * any structure: a two-span deck (2 x 15 m, exact Euler-Bernoulli modes, 4 modes) against
   scipy ``solve_ivp`` (DOP853, rtol 1e-11) on the same modal equations: time and maxima.
 
-Usage: ``python benchmarks/bench_moving_loads.py [--every 1] [--modes 1 3 10] [--skip-accuracy]``
+Usage: ``python benchmarks/bench_moving_loads.py [--every 1] [--modes 1 3 10] [--skip-accuracy] [--reference-dir DIR]``
 """
 
 from __future__ import annotations
@@ -153,6 +153,22 @@ def fig1(modes):
     return Bridge(span=25.0, mass_per_length=22000.0, frequency=6.0, damping=0.01, modes=modes)
 
 
+def stored_reference(args, modes, compute):
+    """The envelope's reference maxima, read from ``--reference-dir`` when stored there (they do
+    not depend on the kernels: one computation serves every version compared), else computed
+    (and stored when the folder is given)."""
+    folder = getattr(args, "reference_dir", None)
+    if not folder:
+        return compute()
+    path = os.path.join(folder, f"reference_{modes}modes_every{args.every:g}kmh.npy")
+    if os.path.exists(path):
+        return np.load(path)
+    ref = compute()
+    os.makedirs(folder, exist_ok=True)
+    np.save(path, ref)
+    return ref
+
+
 def accuracy(args, old, old_general=None):
     print("\n## accuracy of the maxima against the closed form sampled every 20 us around each peak")
     print(f"10 HSLM-A trains x 100-420 km/h every {args.every:g} km/h, midspan; relative error "
@@ -164,7 +180,8 @@ def accuracy(args, old, old_general=None):
     for M in args.modes:
         b = fig1(M)
         g = SineShapes(b)
-        ref = np.array([[exact_maxima(b, hslm_a(n), V) for V in v] for n in range(1, 11)])
+        ref = stored_reference(args, M, lambda: np.array(
+            [[exact_maxima(b, hslm_a(n), V) for V in v] for n in range(1, 11)]))
         paths = {"sine fast path": lambda tr: ml.sweep_maxima(b, tr, v),
                  "general path (numpy sines)": lambda tr: ml.sweep_maxima(g, tr, v)}
         if old is not None:
@@ -407,6 +424,8 @@ def main():
     ap.add_argument("--every", type=float, default=1.0, help="km/h between speeds of the accuracy envelope")
     ap.add_argument("--modes", type=int, nargs="+", default=[1, 3, 10])
     ap.add_argument("--skip-accuracy", action="store_true")
+    ap.add_argument("--reference-dir", help="folder where the accuracy part stores its reference maxima "
+                    "and reads them back (the 1 km/h envelopes take 3 to 20 minutes of one core)")
     ap.add_argument("--only", choices=("cost", "torsion", "accuracy"), help="run one part only")
     ap.add_argument("--cost-every", type=float, default=10.0, help="km/h between speeds of the cost part")
     args = ap.parse_args()
