@@ -55,42 +55,35 @@ BEFORE_NEST_COMMIT = "7f0d435"
 """The two-pass sine kernel before the lazy twist rows and the nested refinement."""
 
 
-def old_kernels(commit=OLD_COMMIT):
-    """The sine kernels of ``commit``, compiled from git (None when git or the commit is missing)."""
+def _kernels_from_git(commit, name, cache=True):
+    """The kernel module ``solvers/<name>.py`` of ``commit``, compiled from git (None when git
+    or the commit is missing); ``cache=False`` compiles it without numba's on-disk cache."""
     try:
         src = subprocess.run(
-            ["git", "-C", HERE, "show", f"{commit}:src/trainbridge/solvers/_moving_loads_kernels.py"],
+            ["git", "-C", HERE, "show", f"{commit}:src/trainbridge/solvers/{name}.py"],
             capture_output=True, check=True, text=True).stdout
     except (OSError, subprocess.CalledProcessError):
         return None
     src = src.replace("from ._extrema_kernels", "from trainbridge.solvers._extrema_kernels")
-    path = os.path.join(tempfile.mkdtemp(), f"kernels_{commit}.py")
+    if not cache:
+        src = src.replace("cache=True", "cache=False")
+    path = os.path.join(tempfile.mkdtemp(), f"{name.strip('_')}_{commit}.py")
     with open(path, "w") as fh:
         fh.write(src)
-    spec = importlib.util.spec_from_file_location(f"kernels_{commit}", path)
+    spec = importlib.util.spec_from_file_location(f"{name.strip('_')}_{commit}", path)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     return mod
+
+
+def old_kernels(commit=OLD_COMMIT):
+    """The sine kernels of ``commit``, compiled from git (None when unavailable)."""
+    return _kernels_from_git(commit, "_moving_loads_kernels")
 
 
 def old_general_kernels(commit=OLD_GENERAL_COMMIT):
     """The general path at ``commit``, compiled from git (None when unavailable)."""
-    try:
-        src = subprocess.run(
-            ["git", "-C", HERE, "show",
-             f"{commit}:src/trainbridge/solvers/_general_load_kernels.py"],
-            capture_output=True, check=True, text=True).stdout
-    except (OSError, subprocess.CalledProcessError):
-        return None
-    src = src.replace("from ._extrema_kernels", "from trainbridge.solvers._extrema_kernels")
-    src = src.replace("cache=True", "cache=False")
-    path = os.path.join(tempfile.mkdtemp(), f"general_load_kernels_{commit}.py")
-    with open(path, "w") as fh:
-        fh.write(src)
-    spec = importlib.util.spec_from_file_location(f"general_load_kernels_{commit}", path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return _kernels_from_git(commit, "_general_load_kernels", cache=False)
 
 
 def general_sweep_with(kernels, structure, train, speeds):
