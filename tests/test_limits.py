@@ -371,4 +371,4 @@ def test_continuous_deck_span_refused(write_case):
     [speeds]
     values = [300.0]
     """)
-    refused("bridge.spans", "run", p)
+    refused("bridge.spans[1]", "run", p)

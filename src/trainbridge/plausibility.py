@@ -126,8 +126,27 @@ def _is_number(x) -> bool:
     return isinstance(x, (int, float)) and not isinstance(x, bool)
 
 
+def _values(x) -> list | None:
+    """The numbers of a scalar or a list (``None`` if anything in it is not a number)."""
+    vals = list(x) if isinstance(x, (list, tuple)) else [x]
+    return vals if vals and all(_is_number(v) for v in vals) else None
+
+
+def _check_each(field: str, value, notes: list, range_key: str | None = None) -> None:
+    """Range-check a number or every value of a list (``field[i]`` named, from 0)."""
+    vals = _values(value)
+    if vals is None:
+        return
+    if not isinstance(value, (list, tuple)):
+        check(range_key or field, value, notes, name=field)
+        return
+    for i, v in enumerate(vals):
+        check(range_key or field, v, notes, name=f"{field}[{i}]")
+
+
 def first_frequency(params: dict) -> float | None:
-    """``n0`` [Hz] of validated ``[bridge]`` values (given, or from the bending stiffness)."""
+    """``n0`` [Hz] of validated simply supported ``[bridge]`` values (given, or from the
+    bending stiffness); ``None`` for the other forms."""
     if params.get("frequency") is not None:
         return float(params["frequency"])
     ei, m, span = params.get("bending_stiffness"), params.get("mass_per_length"), params.get("span")
@@ -136,17 +155,23 @@ def first_frequency(params: dict) -> float | None:
     return math.pi / (2.0 * span**2) * math.sqrt(ei / m)
 
 
+def lightest_mass_per_length(value) -> float | None:
+    """The smallest mass per length [kg/m] of a number or a per-span list (``None`` if not numbers)."""
+    vals = _values(value)
+    return None if vals is None else float(min(vals))
+
+
 def check_bridge(params: dict, notes: list) -> None:
-    """Plausibility of validated ``[bridge]`` values (span, mass, frequency, damping)."""
-    for key in ("span", "mass_per_length"):
-        if _is_number(params.get(key)):
-            check(f"bridge.{key}", params[key], notes)
-    spans = params.get("spans")
-    if isinstance(spans, (list, tuple)) and spans and all(_is_number(x) for x in spans):
-        check("bridge.span", max(spans), notes, name="bridge.spans")
+    """Plausibility of validated ``[bridge]`` values: every span, every per-span mass,
+    the first frequency (given or derived), every mode frequency, the damping."""
+    if _is_number(params.get("span")):
+        check("bridge.span", params["span"], notes)
+    _check_each("bridge.spans", params.get("spans"), notes, "bridge.span")
+    _check_each("bridge.mass_per_length", params.get("mass_per_length"), notes)
     freqs = params.get("frequencies")
-    if isinstance(freqs, (list, tuple)) and freqs and all(_is_number(x) for x in freqs):
-        check("bridge.frequency", min(freqs), notes, name="bridge.frequencies")
+    if isinstance(freqs, (list, tuple)) and _values(freqs) is not None:
+        lowest = min(range(len(freqs)), key=lambda i: freqs[i])  # the first frequency of the deck
+        check("bridge.frequency", freqs[lowest], notes, name=f"bridge.frequencies[{lowest}]")
     n0 = first_frequency(params)
     if n0 is not None:
         name = "bridge.frequency" if params.get("frequency") is not None else "bridge.bending_stiffness"
@@ -166,13 +191,15 @@ def check_train(train, notes: list, field: str = "train.name") -> None:
     check("train.length", positions[-1] - positions[0], notes, name=field)
 
 
-def check_mass_ratio(train, mass_per_length: float, notes: list, field: str = "train.name") -> None:
-    """Note when a train outweighs the deck per metre (travelling loads only)."""
+def check_mass_ratio(train, mass_per_length, notes: list, field: str = "train.name") -> None:
+    """Note when a train outweighs the deck per metre (travelling loads only; ``mass_per_length``
+    a number or one per span)."""
     positions = [float(d) for d in train.positions]
     length = positions[-1] - positions[0]
-    if length <= 0.0 or not mass_per_length:
+    lightest = lightest_mass_per_length(mass_per_length)  # per span: the lightest span decides
+    if length <= 0.0 or not lightest:
         return
-    ratio = sum(float(p) for p in train.loads) / GRAVITY / length / mass_per_length
+    ratio = sum(float(p) for p in train.loads) / GRAVITY / length / lightest
     check("train.mass_ratio", ratio, notes, name=field)
 
 
