@@ -11,9 +11,11 @@ This module is a leaf: it imports only the errors.
 
 from __future__ import annotations
 
+import contextvars
 import os
 import stat
 import tomllib
+from contextlib import contextmanager
 from pathlib import Path
 
 from .errors import InputError
@@ -23,6 +25,37 @@ MAX_TEXT_BYTES = 10_000_000
 
 MAX_PROFILE_BYTES = 200_000_000
 """Largest rail profile CSV [bytes] (200 MB, about 5 million samples)."""
+
+
+_ONLY_IN: contextvars.ContextVar = contextvars.ContextVar("trainbridge_only_files_in", default=None)
+
+
+@contextmanager
+def only_files_in(folder):
+    """Within this block, every file read here must be a plain file directly in ``folder``.
+
+    The web server reads a case so: the case may read only the files uploaded with it
+    (:mod:`trainbridge.web.paths` checks the names first; this is the fence behind).
+    A refusal names only the file's name, the same whether or not it exists.
+    """
+    token = _ONLY_IN.set(Path(folder).resolve())
+    try:
+        yield
+    finally:
+        _ONLY_IN.reset(token)
+
+
+def _fence(p: Path, field: str) -> None:
+    base = _ONLY_IN.get()
+    if base is None:
+        return
+    try:
+        ok = not p.is_symlink() and p.resolve().parent == base
+    except (OSError, ValueError):
+        ok = False
+    if not ok:
+        raise InputError(field, f"{p.name!r} is not a file uploaded with this case (give the plain "
+                                "name of an uploaded file; the server reads no other file)")
 
 
 def _quoted(path) -> str:
@@ -36,6 +69,7 @@ def _why(exc: OSError) -> str:
 def read_bytes(path, field: str, max_bytes: int = MAX_TEXT_BYTES) -> bytes:
     """The bytes of the regular file ``path``; InputError naming ``field`` otherwise."""
     p = Path(path)
+    _fence(p, field)
     try:
         st = os.stat(p)
     except FileNotFoundError:
@@ -84,6 +118,9 @@ def parse_toml(text: str, field: str, path=None) -> dict:
     except tomllib.TOMLDecodeError as exc:
         where = "" if path is None else f" in {_quoted(path)}"
         raise InputError(field, f"malformed TOML{where}: {exc}") from None
+    except RecursionError:  # arrays or inline tables nested thousands deep
+        where = "" if path is None else f" in {_quoted(path)}"
+        raise InputError(field, f"malformed TOML{where}: values nested too deep") from None
 
 
 def read_toml(path, field: str, max_bytes: int = MAX_TEXT_BYTES) -> dict:

@@ -370,7 +370,9 @@ def _train_specs(t: dict, base_dir: Path) -> list:
             raise InputError("train.name", "empty list of trains")
         if not isinstance(names, (str, list)):
             raise InputError("train.name", f"expected a name or a list of names, got {names!r}")
-        specs += expand_names(names)
+        for n in names if isinstance(names, list) else [names]:
+            file = _train_file_name(n, base_dir)  # "t.toml": a train file, spelled as written
+            specs += [file] if file is not None else expand_names([n])
     if "file" in t:
         files = t["file"]
         files = files if isinstance(files, list) else [files]
@@ -382,6 +384,14 @@ def _train_specs(t: dict, base_dir: Path) -> list:
             p = Path(f)
             specs.append(p if p.is_absolute() else base_dir / p)
     return specs
+
+
+def _train_file_name(name, base_dir: Path):
+    """A train name ending in ``.toml`` -> that file (against the case's folder), else None."""
+    if not isinstance(name, str) or not name.strip().lower().endswith(".toml"):
+        return None
+    p = Path(name.strip())
+    return p if p.is_absolute() else base_dir / p
 
 
 def _span_train(spec, t: dict, params: dict):
@@ -511,7 +521,10 @@ def _second_train(t: dict | None, base_dir: Path, model: str, params: dict):
     from ..trains.library import expand_names
     from ..trains.resolve import resolve_train
 
-    if "name" in s:
+    file = _train_file_name(s.get("name"), base_dir)
+    if file is not None:
+        spec = file
+    elif "name" in s:
         specs = expand_names(s["name"])
         if len(specs) != 1 or specs[0] == "hslm-b":
             raise InputError("train.second.name", f"expected one train of the library, got {s['name']!r}")

@@ -60,12 +60,15 @@ def load_case(text: str, upload_dir, command: str = "run"):
     """Validate a case TOML ``text`` as ``trainbridge run`` (or ``check``) does.
 
     Relative file names are resolved against ``upload_dir``; the caller has already
-    made sure that none leaves it (:func:`trainbridge.web.paths.check_case_paths`).
+    made sure that none leaves it (:func:`trainbridge.web.paths.check_case_paths`),
+    and the case is read so that no file outside it can be opened.
     """
+    from ..inputfiles import only_files_in
     from ..io.case import parse_case
 
     data = parse_toml(text)
-    return parse_case(data, Path(upload_dir), command=command, path=Path(upload_dir) / "case.toml")
+    with only_files_in(upload_dir):
+        return parse_case(data, Path(upload_dir), command=command, path=Path(upload_dir) / "case.toml")
 
 
 def run(case, progress=None) -> dict:

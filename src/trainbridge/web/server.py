@@ -223,7 +223,22 @@ def _kind(request: Request) -> str:
 
 async def parse_case(request: Request):
     text = await _case_text(request)
-    return JSONResponse({"case": engine.parse_toml(text)})
+    data = engine.parse_toml(text)
+    _no_dates(data)
+    return JSONResponse({"case": data})
+
+
+def _no_dates(data, field: str = "") -> None:
+    """Refuse TOML dates and times (no key of a case takes one; JSON has none)."""
+    import datetime
+
+    items = data.items() if isinstance(data, dict) else enumerate(data)
+    for key, value in items:
+        name = f"{field}.{key}" if isinstance(data, dict) and field else (str(key) if not field else field)
+        if isinstance(value, (datetime.date, datetime.time)):
+            raise InputError(name, f"a date or time ({value.isoformat()}) is not a value of any case key")
+        if isinstance(value, (dict, list)):
+            _no_dates(value, name)
 
 
 async def new_upload(request: Request):
@@ -438,6 +453,23 @@ async def _on_any(request, exc: Exception):
                          "field": None}, status_code=500)
 
 
+def _foreign(headers: dict, host: str, method: str) -> str | None:
+    """Why a request comes from a page of another site (None if it does not).
+
+    ``Origin: null`` (a sandboxed frame, a file page, a redirect) is another site; so
+    is, for a request that changes something (not GET or HEAD: a link to the page
+    still opens it), any ``Sec-Fetch-Site`` but ``same-origin`` and ``none``. A
+    client that is not a browser sends neither header and is answered.
+    """
+    origin = headers.get("origin")
+    if origin is not None and (origin.strip().lower() == "null" or urlsplit(origin).netloc != host):
+        return f"Origin: requests from another site are refused ({origin!r})"
+    site = headers.get("sec-fetch-site")
+    if method not in ("GET", "HEAD") and site is not None and site.strip().lower() not in ("same-origin", "none"):
+        return f"Origin: requests from another site are refused (Sec-Fetch-Site: {site!r})"
+    return None
+
+
 class HostGuard:
     """ASGI middleware: loopback servers answer only loopback host names; no cross-origin requests."""
 
@@ -452,9 +484,7 @@ class HostGuard:
             reason = None
             if self.loopback_only and urlsplit(f"//{host}").hostname not in LOOPBACK:
                 reason = f"Host: this server answers on loopback only, not {host!r}"
-            origin = headers.get("origin")
-            if origin and origin != "null" and urlsplit(origin).netloc != host:
-                reason = f"Origin: requests from another site are refused ({origin!r})"
+            reason = reason or _foreign(headers, host, scope.get("method", "GET"))
             if reason:
                 resp = JSONResponse({"error": f"trainbridge: error: {reason}",
                                      "field": reason.split(":")[0]}, status_code=403)
