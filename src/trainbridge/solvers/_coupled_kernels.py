@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from ._compile import njit, prange
 
 from ._modal_propagator import (MARGIN, SUB_STEP_PHASE, affine_step, cubic_extrema, locate, poly_derivs,
                                 poly_response, state_at, step_coefficients)

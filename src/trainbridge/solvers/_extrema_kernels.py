@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from ._compile import njit
 
 _MARGIN = 0.01
 """A Hermite candidate within this fraction of the largest estimate is located exactly

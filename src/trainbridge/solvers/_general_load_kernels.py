@@ -24,7 +24,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from ._compile import njit, prange
 
 from ._extrema_kernels import _MARGIN, _NEWTON, _SETTLED, _STORE, _hermite2
 

@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from ._compile import njit
 
 
 SERIES_BELOW = 0.5

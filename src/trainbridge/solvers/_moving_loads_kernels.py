@@ -56,7 +56,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from ._compile import njit, prange
 
 from ._extrema_kernels import _NEWTON, _SETTLED, _hermite2
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from ._compile import njit
 
 PREWARP_LIMIT = 1.2
 """Pre-warping is applied while ``omega h / 2`` is below this (tan stays moderate); above it the

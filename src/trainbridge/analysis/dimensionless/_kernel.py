@@ -7,7 +7,7 @@ Imported lazily (only when a dimensionless passage is computed) so that
 import math
 
 import numpy as np
-from numba import njit
+from trainbridge.solvers._compile import njit
 
 
 @njit(cache=True)

@@ -1,0 +1,56 @@
+"""The guarded numba decorator: the private option ``_nrt`` is used only where numba accepts it."""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import pytest
+
+from trainbridge.solvers import _compile
+
+
+def _damped_cosine(t, omega, zeta):
+    wd = omega * math.sqrt(1.0 - zeta * zeta)
+    return math.exp(-zeta * omega * t) * math.cos(wd * t)
+
+
+def _closed_form(t, omega, zeta):
+    # written out again, not taken from the function under test
+    return math.exp(-zeta * omega * t) * math.cos(omega * math.sqrt(1.0 - zeta**2) * t)
+
+
+def test_installed_numba_accepts_the_private_option_and_compiles_with_it():
+    assert _compile.nrt_option_accepted()
+    f = _compile.njit(cache=False, _nrt=False)(_damped_cosine)
+    assert f(0.3, 2 * math.pi * 6.0, 0.01) == pytest.approx(_closed_form(0.3, 2 * math.pi * 6.0, 0.01), rel=1e-14)
+    assert not f.targetoptions.get("_nrt", True)  # the option reached numba
+
+
+def test_numba_refuses_an_option_it_does_not_know_at_the_first_call():
+    """The failure the guard avoids: numba checks options only when it compiles."""
+    f = numba.njit(cache=False, _no_such_option=False)(_damped_cosine)
+    with pytest.raises(KeyError, match="_no_such_option"):
+        f(0.3, 1.0, 0.01)
+    assert not _compile._numba_knows("_no_such_option")
+
+
+def test_a_release_without_the_option_gets_plain_compilation(monkeypatch):
+    monkeypatch.setattr(_compile, "nrt_option_accepted", lambda: False)
+    seen = {}
+    real = numba.njit
+
+    def spy(*args, **options):
+        seen.update(options)
+        return real(*args, **options)
+
+    monkeypatch.setattr(_compile.numba, "njit", spy)
+    f = _compile.njit(_nrt=False, cache=False)(_damped_cosine)
+    assert "_nrt" not in seen and seen["cache"] is False
+    assert f(1.7, 30.0, 0.05) == pytest.approx(_closed_form(1.7, 30.0, 0.05), rel=1e-14)
+
+
+def test_kernels_are_cached_by_default_and_bare_use_works():
+    g = _compile.njit(_damped_cosine)
+    assert g._cache.__class__.__name__ == "FunctionCache"
+    assert g(0.0, 5.0, 0.02) == 1.0
