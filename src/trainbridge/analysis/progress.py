@@ -11,12 +11,61 @@ Usage::
 
 A bar is also a ``progress(done, total)`` callable, the signature the solver
 layer uses (:func:`trainbridge.analysis.sweep.sweep`).
+
+The first run after an installation may have to compile the numerical kernels
+(numba; the result is cached on disk). A bar on a terminal then says so once,
+on its own line, with about how long it takes, and its ETA leaves out the time
+spent compiling (it would otherwise extrapolate the compile over the whole run).
 """
 
 from __future__ import annotations
 
 import sys
 import time
+
+_announced = False
+_notice_stream = None
+
+
+def _compile_seconds() -> float:
+    """Seconds this process has spent compiling kernels (0 if no kernel module is loaded)."""
+    mod = sys.modules.get("trainbridge.solvers._compile")
+    return mod.compile_seconds() if mod is not None else 0.0
+
+
+def _announce(py_func) -> None:
+    """At the first kernel compilation of the process: one line on the latest terminal bar's stream."""
+    global _announced
+    if _announced or _notice_stream is None:
+        return
+    _announced = True
+    from ..solvers._compile import cold_compile_estimate
+
+    about = _fmt_seconds(cold_compile_estimate(py_func)).strip()
+    try:
+        _notice_stream.write(
+            f"\r\x1b[Kcompiling the numerical kernels for their first use (about {about}, "
+            "once per installation; later runs reuse them)\n"
+        )
+        _notice_stream.flush()
+    except (ValueError, OSError):
+        pass
+
+
+def _watch_compiles(stream) -> None:
+    """Announce the first compilation on ``stream`` (a terminal)."""
+    global _notice_stream
+    from ..solvers._compile import on_compile_start
+
+    _notice_stream = stream
+    on_compile_start(_announce)
+
+
+def _isatty(stream) -> bool:
+    try:
+        return bool(stream.isatty())
+    except (AttributeError, ValueError):
+        return False
 
 
 def _fmt_seconds(s: float) -> str:
@@ -77,6 +126,9 @@ class ProgressBar:
         self.width = width
         self.done = 0
         self.start = time.perf_counter()
+        self._compile0 = _compile_seconds()
+        if self.enabled and not _announced and _isatty(self.stream):
+            _watch_compiles(self.stream)
         self._last = -1e9
         self._closed = False
 
@@ -101,10 +153,12 @@ class ProgressBar:
 
     # -- text ----------------------------------------------------------------
     def eta(self) -> float | None:
-        """Estimated seconds left, from the mean rate so far (``None`` before any progress)."""
+        """Estimated seconds left, from the mean rate so far, compile time left out
+        (``None`` before any progress)."""
         if self.done <= 0 or self.total <= 0:
             return None
-        elapsed = time.perf_counter() - self.start
+        compiling = _compile_seconds() - self._compile0
+        elapsed = max(time.perf_counter() - self.start - compiling, 0.0)
         return elapsed * (self.total - self.done) / self.done
 
     def text(self) -> str:

@@ -9,7 +9,10 @@ Every kernel module imports its decorators from here
   no longer knows the option gets plain compilation (same results, the
   runtime left in), never an error at the first call;
 * every kernel is cached on disk (``cache=True``) unless a caller says
-  otherwise.
+  otherwise;
+* the time spent compiling is counted (:func:`compile_seconds`) and the start
+  of a compilation can be announced (:func:`on_compile_start`): progress bars
+  leave it out of their ETA and say once that code is being compiled.
 
 numba is imported here, so importing this module loads numba; the package
 imports kernel modules lazily (``import trainbridge`` does not load numba).
@@ -17,10 +20,17 @@ imports kernel modules lazily (``import trainbridge`` does not load numba).
 
 from __future__ import annotations
 
+import threading
+import time
+
 import numba
 from numba import prange
+from numba.core import event as _event
 
-__all__ = ["njit", "prange", "nrt_option_accepted"]
+__all__ = [
+    "njit", "prange", "nrt_option_accepted", "compile_seconds", "on_compile_start",
+    "cold_compile_estimate",
+]
 
 
 def _numba_knows(option: str) -> bool:
@@ -49,3 +59,67 @@ def njit(*args, **options):
     if "_nrt" in options and not nrt_option_accepted():
         del options["_nrt"]
     return numba.njit(*args, **options)
+
+
+class _CompileClock(_event.Listener):
+    """Seconds spent in numba compilations of this process (outermost ones only: a kernel
+    compiles the kernels it calls inside its own compilation). numba compiles under one
+    global lock, so the events never interleave."""
+
+    def __init__(self):
+        self.depth = 0
+        self.t0 = 0.0
+        self.seconds = 0.0
+        self.callbacks = []
+        self.lock = threading.Lock()
+
+    def on_start(self, event):
+        if self.depth == 0:
+            self.t0 = time.perf_counter()
+            for cb in list(self.callbacks):
+                try:
+                    cb(event.data["dispatcher"].py_func)
+                except Exception:  # an announcement never breaks a compilation
+                    pass
+        self.depth += 1
+
+    def on_end(self, event):
+        self.depth -= 1
+        if self.depth == 0:
+            self.seconds += time.perf_counter() - self.t0
+
+    def now(self) -> float:
+        extra = time.perf_counter() - self.t0 if self.depth > 0 else 0.0
+        return self.seconds + extra
+
+
+_CLOCK = _CompileClock()
+_event.register("numba:compile", _CLOCK)
+
+
+def compile_seconds() -> float:
+    """Seconds this process has spent compiling kernels so far (a compilation under way included)."""
+    return _CLOCK.now()
+
+
+def on_compile_start(callback) -> None:
+    """Call ``callback(python_function)`` whenever an outermost kernel compilation starts."""
+    with _CLOCK.lock:
+        if callback not in _CLOCK.callbacks:
+            _CLOCK.callbacks.append(callback)
+
+
+# Seconds to compile, with an empty cache on 2 cores, everything a first command needs from
+# each kernel module (benchmarks/bench_compile.py, docs/benchmarks.md); only for the notice.
+_COLD_SECONDS = {
+    "_moving_loads_kernels": 25.0,
+    "_general_load_kernels": 35.0,
+    "_coupled_kernels": 50.0,
+    "_unilateral_kernels": 40.0,
+}
+
+
+def cold_compile_estimate(py_func=None) -> float:
+    """About how long a first compilation of the kernels of ``py_func``'s module takes [s]."""
+    module = getattr(py_func, "__module__", "") or ""
+    return _COLD_SECONDS.get(module.rsplit(".", 1)[-1], 30.0)

@@ -1,0 +1,134 @@
+"""The commands whose numba kernels are compiled ahead (at wheel build) and timed cold.
+
+Each workload is a ``trainbridge`` command line run in process. They are the
+issue-21 commands (HSLM-A envelope on the README deck, DIM Eurostar 31 speeds,
+``trainbridge check`` of a 20 m deck, ``examples/three_span.toml``) plus the
+paper's interaction models (SIM, DIM with unilateral contact, track
+irregularities) so that every kernel and specialisation a user meets is in the
+cache. Shared by ``setup.py`` (compile at build) and ``benchmarks/bench_compile.py``.
+
+Run one group: ``python build_support/kernel_workloads.py NAME [NAME...]`` (the
+``trainbridge`` package must be importable).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import os
+import sys
+import tempfile
+import textwrap
+from pathlib import Path
+
+README_DECK = """
+[bridge]
+span = 25.0
+mass_per_length = 22000.0
+frequency = 6.0
+damping = 0.01
+modes = 3
+"""
+
+FIG1_DECK = """
+[bridge]
+span = 25.0
+mass_per_length = 22000.0
+frequency = 6.0
+damping = 0.01
+modes = 1
+"""
+
+CASES = {
+    "envelope": README_DECK + """
+[train]
+name = "hslm-a"
+model = "moving-loads"
+[speeds]
+start = 100.0
+stop = 420.0
+step = 1.0
+""",
+    "dim_eurostar": FIG1_DECK + """
+[train]
+name = "eurostar"
+model = "dim"
+[speeds]
+start = 250.0
+stop = 400.0
+step = 5.0
+""",
+    "check": """
+[bridge]
+span = 20.0
+mass_per_length = 12000.0
+frequency = 4.0
+[check]
+line_speed_kmh = 350.0
+deck = "prestressed-concrete"
+track = "ballasted"
+""",
+    "sim": FIG1_DECK + """
+[train]
+name = "hslm-a1"
+model = "sim"
+[speeds]
+start = 200.0
+stop = 420.0
+step = 10.0
+""",
+    "sim_3modes": README_DECK + """
+[train]
+name = "hslm-a1"
+model = "sim"
+[speeds]
+start = 200.0
+stop = 420.0
+step = 10.0
+""",
+    "dim_unilateral": FIG1_DECK + """
+[train]
+name = "eurostar"
+model = "dim"
+[analysis]
+contact = "unilateral"
+[speeds]
+values = [300.0, 360.0]
+""",
+}
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _argv(name: str, tmp: Path) -> list[str]:
+    if name == "three_span":
+        return ["run", str(ROOT / "examples" / "three_span.toml"), "--json"]
+    case = tmp / f"{name}.toml"
+    case.write_text(textwrap.dedent(CASES[name]))
+    if name == "check":
+        return ["check", str(case), "--json"]
+    if name == "dim_eurostar":  # the single-passage path too (histories, contact forces)
+        return ["run", str(case), "--json", "--history", str(tmp / "h.csv"), "--speed", "300"]
+    return ["run", str(case), "--json"]
+
+
+WORKLOADS = ["envelope", "check", "three_span", "dim_eurostar", "sim", "sim_3modes", "dim_unilateral"]
+
+
+def run(name: str) -> int:
+    """Run one workload in this process (stdout swallowed); its exit status."""
+    from trainbridge.cli import main
+
+    with tempfile.TemporaryDirectory() as tmp, contextlib.redirect_stdout(io.StringIO()):
+        return main(_argv(name, Path(tmp)))
+
+
+if __name__ == "__main__":
+    names = sys.argv[1:] or WORKLOADS
+    bad = [n for n in names if n not in WORKLOADS]
+    if bad:
+        sys.exit(f"unknown workload(s) {bad}; known: {WORKLOADS}")
+    status = 0
+    for n in names:
+        status |= run(n)
+    os._exit(status)  # (skip interpreter teardown of numba threads)
