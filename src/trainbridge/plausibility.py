@@ -55,10 +55,36 @@ RANGES = {
         "damping ratio of a railway deck: 0.5-2.5 % (EN 1991-2 Table 6.6) plus up to "
         "about 1 % (Eq. 6.13); at 1 the deck is critically damped",
     ),
+    "bridge.modal_masses": Range(
+        "kg", (10.0, 1e10), (1000.0, 1e7),
+        "the modal mass of a bending mode is about half the deck's mass (m L / 2): "
+        "25 kg for 0.5 m of a 100 kg/m deck to 1e9 kg for 2000 m of 1e6 kg/m",
+    ),
+    "bridge.length": Range(
+        "m", (0.5, 20_000.0), (2.0, 5000.0),
+        "a bridge crossed by a train, entry to exit; the longest railway viaducts are "
+        "made of many decks, each below a few kilometres",
+    ),
+    "bridge.span_ratio": Range(
+        "-", (None, 100.0), (None, 10.0),
+        "longest over shortest span of a continuous deck: about 1.2-2 in railway decks; "
+        "beyond 100 the short spans are supports, not spans (and the modes are not resolved)",
+    ),
+    "eccentricity": Range(
+        "m", (-20.0, 20.0), (-6.0, 6.0),
+        "distance of a track from the deck axis: about 2.3 m on a double-track deck; four "
+        "tracks are about 20 m wide",
+    ),
     "speeds": Range(
-        "km/h", (None, 1200.0), (None, 600.0),
+        "km/h", (1.0, 1200.0), (10.0, 600.0),
         "the rail speed record is 574.8 km/h (2007); near the speed of sound (1235 km/h) "
-        "aerodynamics, which the models ignore, governs",
+        "aerodynamics, which the models ignore, governs; below 1 km/h a crossing takes "
+        "hours and is the static deflection",
+    ),
+    "train.offset": Range(
+        "m", (-20_000.0, 20_000.0), (-2000.0, 2000.0),
+        "start of the second train behind the first: beyond a train length and a bridge "
+        "length the two passages do not meet",
     ),
     "train.axle_load": Range(
         "N", (None, 2e6), (None, 4e5),
@@ -76,8 +102,9 @@ RANGES = {
         "(use model = \"sim\" or \"dim\")",
     ),
     "check.line_speed_kmh": Range(
-        "km/h", (None, 1000.0), (None, 500.0),
-        "line speeds of high-speed lines are at most 350-400 km/h; the check runs to 1.2 x line speed",
+        "km/h", (10.0, 1000.0), (40.0, 500.0),
+        "line speeds of high-speed lines are at most 350-400 km/h; the check runs to 1.2 x line "
+        "speed; below 10 km/h there is no dynamic effect to check",
     ),
     "track.wavelengths": Range(
         "m", (0.1, None), (1.0, None),
@@ -161,26 +188,131 @@ def lightest_mass_per_length(value) -> float | None:
     return None if vals is None else float(min(vals))
 
 
+MAX_SPANS = 100
+"""Most spans of one continuous deck (its modes cost about spans^2 x modes to find)."""
+MAX_SPAN_MODES = 20_000
+"""Largest spans^2 x modes of a continuous deck (about 20-40 s to find its modes on one core)."""
+MAX_TORSION_MODES = 100
+"""Most torsion modes (the twist readings cost grows with their square)."""
+
+
 def check_bridge(params: dict, notes: list) -> None:
-    """Plausibility of validated ``[bridge]`` values: every span, every per-span mass,
-    the first frequency (given or derived), every mode frequency, the damping."""
+    """Plausibility of validated ``[bridge]`` values, before the structure is built: every
+    span and the span ratio, every per-span mass, the first frequency (given or derived,
+    of every form), every mode frequency and modal mass, the torsion frequency, the
+    damping, and the cost of finding the modes."""
     if _is_number(params.get("span")):
         check("bridge.span", params["span"], notes)
     _check_each("bridge.spans", params.get("spans"), notes, "bridge.span")
+    _check_span_ratio(params.get("spans"), notes)
     _check_each("bridge.mass_per_length", params.get("mass_per_length"), notes)
-    freqs = params.get("frequencies")
-    if isinstance(freqs, (list, tuple)) and _values(freqs) is not None:
-        lowest = min(range(len(freqs)), key=lambda i: freqs[i])  # the first frequency of the deck
-        check("bridge.frequency", freqs[lowest], notes, name=f"bridge.frequencies[{lowest}]")
+    _check_each("bridge.frequencies", params.get("frequencies"), notes, "bridge.frequency")
+    _check_each("bridge.modal_masses", params.get("modal_masses"), notes)
     n0 = first_frequency(params)
     if n0 is not None:
         name = "bridge.frequency" if params.get("frequency") is not None else "bridge.bending_stiffness"
         check("bridge.frequency", n0, notes, name=name)
+    n0 = continuous_first_frequency(params)
+    if n0 is not None:
+        check("bridge.frequency", n0, notes, name="bridge.bending_stiffness")
+    nt = first_torsion_frequency(params)
+    if nt is not None:
+        check("bridge.frequency", nt, notes, name="bridge.torsional_stiffness")
     d = params.get("damping")
     if isinstance(d, (tuple, list)) and d and all(_is_number(x) for x in d):
         check("bridge.damping", max(d), notes)
     elif _is_number(d):
         check("bridge.damping", d, notes)
+    check_structure_cost(params)
+
+
+def _check_span_ratio(spans, notes: list) -> None:
+    vals = _values(spans) if isinstance(spans, (list, tuple)) else None
+    if not vals or len(vals) < 2 or min(vals) <= 0.0:
+        return
+    shortest = min(range(len(vals)), key=lambda i: vals[i])
+    ratio = max(vals) / vals[shortest]
+    r = RANGES["bridge.span_ratio"]
+    if ratio > r.refuse[1]:
+        raise InputError(f"bridge.spans[{shortest}]", f"{vals[shortest]:g} m beside a {max(vals):g} m "
+                         f"span (ratio {ratio:.3g}, at most {r.refuse[1]:g}): {r.reason}")
+    check("bridge.span_ratio", ratio, notes, name="bridge.spans")
+
+
+def _longest(params: dict, key: str):
+    """The value of per-span ``key`` on the longest span (or the single value)."""
+    spans, v = params.get("spans"), params.get(key)
+    if isinstance(v, (list, tuple)):
+        i = max(range(len(spans)), key=lambda k: spans[k])
+        return v[i] if i < len(v) else None
+    return v
+
+
+def continuous_first_frequency(params: dict) -> float | None:
+    """An estimate of ``n0`` [Hz] of a continuous deck: the longest span simply supported,
+    with its stiffness and mass (``None`` for the other forms).
+
+    Interior supports only raise the frequency of the longest span, by at most about
+    2.3 times (both ends fixed), so the estimate is good enough for a range check.
+    """
+    spans = _values(params.get("spans")) if params.get("type") == "continuous" else None
+    if not spans:
+        return None
+    ei, m = _longest(params, "bending_stiffness"), _longest(params, "mass_per_length")
+    if not (_is_number(ei) and _is_number(m)) or ei <= 0 or m <= 0:
+        return None
+    span = max(spans)
+    return math.pi / (2.0 * span**2) * math.sqrt(ei / m)
+
+
+def first_torsion_frequency(params: dict) -> float | None:
+    """First torsion frequency [Hz] of a deck with fork supports over its longest span:
+    ``1 / (2 l) sqrt(GJ / I_p)`` (``None`` without torsion)."""
+    gj, ip = params.get("torsional_stiffness"), params.get("polar_mass_moment")
+    spans = _values(params.get("spans")) or _values(params.get("span"))
+    if not spans or not all(_is_number(x) for x in (gj, ip)) or gj <= 0 or ip <= 0:
+        return None
+    return 1.0 / (2.0 * max(spans)) * math.sqrt(gj / ip)
+
+
+def check_structure_cost(params: dict) -> None:
+    """Refuse decks whose modes alone would take minutes to find (before they are built)."""
+    tm = params.get("torsion_modes")
+    if isinstance(tm, int) and tm > MAX_TORSION_MODES:
+        raise InputError("bridge.torsion_modes", f"{tm} torsion modes, at most {MAX_TORSION_MODES} "
+                         "(EN 1991-2 6.4.6.1 asks for the modes up to 30 Hz; the twist readings "
+                         "cost grows with the square of their number)")
+    spans = params.get("spans")
+    if params.get("type") != "continuous" or not isinstance(spans, (list, tuple)):
+        return
+    if len(spans) > MAX_SPANS:
+        raise InputError("bridge.spans", f"{len(spans)} spans, at most {MAX_SPANS} in one continuous "
+                         "deck (finding its modes costs about spans^2 x modes)")
+    modes = params.get("modes") or 1
+    if isinstance(modes, int) and len(spans) ** 2 * modes > MAX_SPAN_MODES:
+        raise InputError("bridge.modes", f"{modes} modes of {len(spans)} spans: finding them costs "
+                         f"spans^2 x modes = {len(spans) ** 2 * modes:,}, at most {MAX_SPAN_MODES:,} "
+                         "(minutes of work before the first passage); give fewer modes")
+
+
+STRUCTURE_FIELDS = {
+    "simply-supported": ("bridge.span", "bridge.frequency"),
+    "continuous": ("bridge.spans", "bridge.bending_stiffness"),
+    "modes": ("bridge.file", "bridge.frequencies"),
+}
+"""Per ``[bridge] type``: the fields named for a built structure's length and first frequency."""
+
+
+def check_structure(structure, kind: str, notes: list) -> None:
+    """Plausibility of a built structure (the length of a modes file, the derived first
+    frequency of a continuous deck): its length and its lowest frequency."""
+    length_field, frequency_field = STRUCTURE_FIELDS.get(kind, ("bridge", "bridge"))
+    length = getattr(structure, "length", None)
+    if _is_number(length):
+        check("bridge.length", float(length), notes, name=length_field)
+    freqs = getattr(structure, "frequencies", None)
+    if freqs is not None and len(freqs) and all(_is_number(float(f)) for f in freqs):
+        check("bridge.frequency", float(min(freqs)), notes, name=frequency_field)
 
 
 def check_train(train, notes: list, field: str = "train.name") -> None:
@@ -204,5 +336,13 @@ def check_mass_ratio(train, mass_per_length, notes: list, field: str = "train.na
 
 
 def check_speeds_kmh(values, notes: list, field: str = "speeds") -> None:
-    """Plausibility of speeds [km/h] (the largest one decides)."""
-    check("speeds", max(float(v) for v in values), notes, name=field)
+    """Plausibility of speeds [km/h] (the lowest and the largest decide)."""
+    vals = [float(v) for v in values]
+    check("speeds", min(vals), notes, name=field)
+    check("speeds", max(vals), notes, name=field)
+
+
+def check_eccentricity(value, notes: list, field: str) -> None:
+    """A track's distance from the deck axis [m], bounded even without ``half_width``."""
+    if _is_number(value):
+        check("eccentricity", value, notes, name=field)

@@ -158,6 +158,10 @@ DEFAULT_START = -500.0
 DEFAULT_LENGTH = 2000.0
 """Default length [m] of generated random profiles."""
 POINTS_PER_WAVELENGTH = 24
+MAX_PROFILE_POSITION = 1e7
+"""Largest |position| of a rail profile [m] (10 000 km; beyond, float trouble)."""
+MAX_DEVIATION = 1.0
+"""Largest |deviation| of a rail profile [m]."""
 """Grid points per shortest wavelength of a generated profile (spline error < 0.1 % in r)."""
 
 
@@ -200,6 +204,11 @@ class RailProfile:
             raise InputError(field, "a profile needs at least two points")
         if np.any(np.diff(x) <= 0.0):
             raise InputError(field, "positions must be strictly increasing")
+        if np.max(np.abs(x)) > MAX_PROFILE_POSITION:
+            raise InputError(field, f"a position beyond ±{MAX_PROFILE_POSITION:g} m")
+        if np.max(np.abs(r)) > MAX_DEVIATION:
+            raise InputError(field, f"a deviation of {np.max(np.abs(r)):.3g} m, above {MAX_DEVIATION:g} m: "
+                                    "rail irregularities are millimetres")
         self.name = name
         self.recipe = recipe
         self.x = x

@@ -28,8 +28,18 @@ COMMANDS = {
 }
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with the one-line refusal of every other bad input (no usage block)."""
+
+    def error(self, message):
+        if message.startswith("argument ") and ": " in message:
+            message = message[len("argument "):]  # "--maintenance: invalid choice: ..."
+        self.exit(2, f"trainbridge: error: {message} (see trainbridge {self.prog.split()[-1]} --help)\n"
+                  if self.prog != "trainbridge" else f"trainbridge: error: {message}\n")
+
+
 def _parser(command: str | None) -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="trainbridge",
         description="Dynamic analysis of high-speed railway bridges under train passage.",
     )

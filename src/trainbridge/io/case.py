@@ -204,9 +204,10 @@ def _speeds(t: dict) -> tuple[np.ndarray, np.ndarray]:
                 f"the range must increase: stop {stop:g} is not above start {start:g} "
                 "(for a single speed use values = [...])",
             )
-        n = int(math.floor((stop - start) / step * (1.0 + 1e-12) + 1e-9)) + 1
-        if n > MAX_SPEEDS:
-            raise InputError("speeds.step", f"{n} speeds is too many (at most {MAX_SPEEDS})")
+        count = (stop - start) / step  # inf for a step of 5e-324
+        if not count < MAX_SPEEDS:
+            raise InputError("speeds.step", f"{count + 1:.3g} speeds is too many (at most {MAX_SPEEDS})")
+        n = int(math.floor(count * (1.0 + 1e-12) + 1e-9)) + 1
         kmh = np.round(start + np.arange(n) * step, 9)
     return kmh, kmh / 3.6
 
@@ -290,7 +291,10 @@ def _eccentricities(train: dict | None, output, params: dict) -> float:
         fields.append(("train.eccentricity", ecc))
     if isinstance(output, dict) and "eccentricity" in output:
         fields.append(("output.eccentricity", _number("output.eccentricity", output["eccentricity"])))
+    from .. import plausibility as pl
+
     for name, e in fields:
+        pl.check_eccentricity(e, None, name)
         if hw is not None and abs(e) > hw:
             raise InputError(name, f"|{e:g}| m lies outside the deck (bridge.half_width {hw:g} m)")
     return ecc
@@ -449,13 +453,18 @@ def parse_case(data: dict, base_dir=None, command: str = "run", path=None) -> Ca
             )
     bt = _table(data, "bridge", BRIDGE_KEYS, required=True)
     params = bridge_params(bt, base)
+    from .. import plausibility as pl
+
+    notes = []
+    pl.check_bridge(params, notes)  # ranges and the cost of the modes, before they are found
     if params["damping"] is None:
         if command != "check":
             raise InputError("bridge.damping", "missing (only `trainbridge check` may omit it)")
-        make_bridge(params, damping=0.0)  # validate the rest
+        built = make_bridge(params, damping=0.0)  # validate the rest
         bridge = None
     else:
-        bridge = make_bridge(params)
+        bridge = built = make_bridge(params)
+    pl.check_structure(built, params["type"], notes)
     tt = _table(data, "train", TRAIN_KEYS, required=(command != "check"))
     ecc = _eccentricities(tt, data.get("output"), params)
     if bridge is not None:
@@ -474,7 +483,7 @@ def parse_case(data: dict, base_dir=None, command: str = "run", path=None) -> Ca
         kmh, ms = _speeds(st)
     else:
         kmh = ms = None
-    notes = _plausible(params, trains, model, kmh, data)
+    notes += _plausible(params, trains, model, kmh, data)
     options, track = _options(data, base)
     second = _second_train(tt, base, model, params)
     _check_outputs_for_model(model, params, options, data.get("output"), second)
@@ -537,15 +546,21 @@ def _second_train(t: dict | None, base_dir: Path, model: str, params: dict):
         train = resolve_train(spec, model)
     except InputError as exc:
         raise InputError(field, exc.reason) from None
+    from .. import plausibility as pl
+
     ecc = _number("train.second.eccentricity", s.get("eccentricity", 0.0))
+    pl.check_eccentricity(ecc, None, "train.second.eccentricity")
     hw = params.get("half_width")
     if hw is not None and abs(ecc) > hw:
         raise InputError("train.second.eccentricity", f"|{ecc:g}| m lies outside the deck (bridge.half_width {hw:g} m)")
     speed = None
     if "speed_kmh" in s:
-        speed = check_positive("train.second.speed_kmh", _number("train.second.speed_kmh", s["speed_kmh"])) / 3.6
+        kmh = check_positive("train.second.speed_kmh", _number("train.second.speed_kmh", s["speed_kmh"]))
+        pl.check_speeds_kmh([kmh], None, "train.second.speed_kmh")
+        speed = kmh / 3.6
     direction = _string("train.second.direction", s.get("direction", "same"), ("same", "opposite"))
     offset = _number("train.second.offset", s.get("offset", 0.0))
+    pl.check("train.offset", offset, None, name="train.second.offset")
     return SecondTrain(train, ecc, direction, offset, speed)
 
 
@@ -555,14 +570,18 @@ def _plausible(params: dict, trains: list, model: str, kmh, data: dict) -> list:
     from ..models import get_model
 
     notes = []
-    pl.check_bridge(params, notes)
     train_field = "train.file" if isinstance(data.get("train"), dict) and "name" not in data["train"] else "train.name"
     for t in trains:
         pl.check_train(t, notes, train_field)
         if get_model(model).constant_loads:
             pl.check_mass_ratio(t, params.get("mass_per_length"), notes, train_field)
     if kmh is not None:
-        pl.check_speeds_kmh(kmh, notes, "speeds.values" if "values" in data.get("speeds", {}) else "speeds.stop")
+        sp = data.get("speeds", {})
+        if "values" in sp:
+            pl.check_speeds_kmh(kmh, notes, "speeds.values")
+        else:  # the range: its start is the lowest speed (as given, before rounding), its stop the largest
+            pl.check("speeds", sp["start"], notes, name="speeds.start")
+            pl.check("speeds", max(kmh), notes, name="speeds.stop")
     chk = data.get("check")
     if isinstance(chk, dict) and is_number(chk.get("line_speed_kmh")):
         pl.check("check.line_speed_kmh", chk["line_speed_kmh"], notes)

@@ -44,6 +44,15 @@ CREATE TABLE IF NOT EXISTS failures (
 """
 
 
+_COLUMNS = {
+    "studies": ("name", "kind", "definition", "created"),
+    "study_cases": ("study", "key", "position"),
+    "cases": ("key", "kind", "params", "results", "elapsed", "finished", "worker"),
+    "failures": ("key", "study", "error", "time"),
+}
+"""The columns of each table, in order (as :data:`_SCHEMA` creates them)."""
+
+
 def _canonical(value):
     """Numbers as floats (so ``1`` and ``1.0`` hash alike), containers recursively."""
     if isinstance(value, bool) or value is None or isinstance(value, str):
@@ -105,11 +114,21 @@ class Store:
                 raise InputError("db", f"unsupported store version {version} in {self.path!r}")
             with self._con:
                 self._con.executescript(_SCHEMA)
+                self._check_columns()
                 self._con.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
         except sqlite3.DatabaseError as exc:
             raise InputError(
                 "db", f"{self.path!r} is not a usable SQLite database ({exc})"
             ) from None
+
+    def _check_columns(self) -> None:
+        """Refuse a database whose tables of our names have other columns (another program's)."""
+        for table, columns in _COLUMNS.items():
+            have = [row[1] for row in self._con.execute(f"PRAGMA table_info({table})")]
+            if have != list(columns):
+                raise InputError("db", f"{self.path!r} is not a trainbridge study store: its table "
+                                       f"{table!r} has the columns {', '.join(have)} (expected "
+                                       f"{', '.join(columns)}); give another file")
 
     # -- context manager -------------------------------------------------------
     def close(self) -> None:

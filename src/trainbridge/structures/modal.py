@@ -30,6 +30,10 @@ from ..inputfiles import MAX_PROFILE_BYTES, read_text
 
 from ._checks import check_damping, check_modes
 
+MAX_POSITION = 1e7
+"""Largest |position| of a modes file [m] (10 000 km: beyond, no bridge and float trouble)."""
+MAX_SHAPE = 1e100
+"""Largest |mode shape value| of a modes file (any scale is allowed below it)."""
 MIN_POINTS = 4
 
 
@@ -311,6 +315,12 @@ def read_modes_csv(path, field_: str = "bridge.file") -> tuple[np.ndarray, np.nd
         )
     a = np.array(data)
     x = a[:, 0]
+    for col, limit, what in ((slice(0, 1), MAX_POSITION, "a position beyond"),
+                             (slice(1, None), MAX_SHAPE, "a mode shape value beyond")):
+        big = np.flatnonzero(np.any(np.abs(a[:, col]) > limit, axis=1))
+        if big.size:
+            raise InputError(field_, f"{p.name} line {rows[1 + big[0]][0]}: {what} ±{limit:g} "
+                                     "(the products of the modal sums would overflow)")
     bad = np.flatnonzero(np.diff(x) <= 0.0)
     if bad.size:
         n = rows[1 + bad[0] + 1][0]

@@ -170,8 +170,9 @@ def axle_train(name: str, *, span=None, forces=None, spacing=None) -> AxleTrain:
         given = (("span", span), ("hslm_b_forces", forces), ("hslm_b_spacing", spacing))
         missing = [k for k, v in given if v is None]
         if missing:
+            field = "train.name" if missing[0] == "span" else f"train.{missing[0]}"
             raise InputError(
-                "train.name",
+                field,
                 "HSLM-B needs the span and the number and spacing of its forces read for that span "
                 f"from EN 1991-2 (missing: {', '.join(missing)})",
             )
