@@ -7,6 +7,8 @@ and the reason; the CLI prints it as one line and exits with status 2.
 from __future__ import annotations
 
 import math
+import threading
+from contextlib import contextmanager
 
 import numpy as np
 
@@ -18,6 +20,32 @@ class InputError(ValueError):
         self.field = field
         self.reason = reason
         super().__init__(f"{field}: {reason}")
+
+
+class Stopped(Exception):
+    """The work was asked to stop (:func:`stoppable`): its client left, the server stops."""
+
+
+_STOP = threading.local()
+
+
+@contextmanager
+def stoppable(event: threading.Event):
+    """Within this block (in this thread), long loops of the library stop once ``event``
+    is set, raising :class:`Stopped` (see :func:`check_stop`)."""
+    previous = getattr(_STOP, "event", None)
+    _STOP.event = event
+    try:
+        yield
+    finally:
+        _STOP.event = previous
+
+
+def check_stop() -> None:
+    """Raise :class:`Stopped` if the work of this thread was asked to stop (cheap)."""
+    event = getattr(_STOP, "event", None)
+    if event is not None and event.is_set():
+        raise Stopped()
 
 
 def check_finite(field: str, value) -> float:

@@ -1,7 +1,8 @@
 """``trainbridge serve [--port 8050] [--host 127.0.0.1] [--open]``: the local web app.
 
 Listens on loopback unless ``--host`` says otherwise, prints its URL on stdout once
-the socket is bound, and serves until interrupted (Ctrl-C). ``--port 0`` picks a
+the socket is bound, and serves until interrupted (Ctrl-C or SIGTERM: it stops within
+seconds, cancelling running jobs). ``--port 0`` picks a
 free port. Finished runs are kept in ``web.sqlite`` in the user's data folder
 (``$TRAINBRIDGE_DATA_DIR``, else ``$XDG_DATA_HOME/trainbridge``).
 """
@@ -60,11 +61,32 @@ def execute(args) -> int:
         import webbrowser
 
         webbrowser.open(url)
-    config = uvicorn.Config(app, log_level="warning", lifespan="off", access_log=False)
+    config = uvicorn.Config(app, log_level="warning", lifespan="off", access_log=False,
+                            timeout_graceful_shutdown=STOP_SECONDS)
     server = uvicorn.Server(config)
     try:
-        server.run(sockets=[sock])
+        server.run(sockets=[sock])  # returns on SIGINT or SIGTERM
     finally:
         app.state.runner.shutdown()
         sock.close()
+    _exit_now_if_work_remains()
     return 0
+
+
+STOP_SECONDS = 2
+"""On SIGTERM or Ctrl-C, open requests get this long [s] before the server closes them."""
+
+
+def _exit_now_if_work_remains() -> None:
+    """Leave at once if worker threads still compute (a passage checks for cancel only
+    between passages; the interpreter would wait for it). Finished runs are already
+    committed to the store."""
+    import os
+    import threading
+
+    busy = [t for t in threading.enumerate() if t is not threading.main_thread() and t.is_alive()
+            and not t.daemon]
+    if busy:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(0)

@@ -46,7 +46,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import InputError, check_positive
+from ..errors import InputError, check_positive, check_stop
 from ._checks import check_damping, check_modes, per_span
 
 SUPPORT_KINDS = ("pinned", "fixed")
@@ -376,6 +376,7 @@ def _bisect_roots(L, m, EI, free, M) -> np.ndarray:
     k = np.arange(1, M + 1)
     a, b = np.zeros(M), np.full(M, hi)
     for _ in range(1100):
+        check_stop()  # a web request whose client left
         if np.all(b - a <= 4.0 * np.finfo(float).eps * b):
             break
         mid = 0.5 * (a + b)
@@ -456,6 +457,7 @@ def _solve_modes(L, m, EI, kinds, M) -> _Modes:
 
     k = 0
     while k < M:
+        check_stop()
         group = [k]
         while group[-1] + 1 < M and omegas[group[-1] + 1] <= omegas[group[-1]] * (1 + _CLUSTER):
             group.append(group[-1] + 1)

@@ -173,11 +173,13 @@ async def trains(request: Request):
     })
 
 
-async def _await_job(job):
+async def _await_job(job, request: Request | None = None):
+    """Wait for ``job``; cancel it if the client of ``request`` leaves meanwhile."""
     from starlette.concurrency import run_in_threadpool
 
     while not await run_in_threadpool(job.finished_event.wait, 0.5):
-        pass
+        if request is not None and await request.is_disconnected():
+            request.app.state.runner.cancel(job.id)
     return job
 
 
@@ -188,7 +190,7 @@ async def api_run(request: Request):
     case = await _in_thread(_load, request, text, upload_id, "run")
     job = runner.submit("run", "api run", lambda progress: engine.run(case, progress),
                         case_toml=text, upload_id=upload_id, store=False)
-    await _await_job(job)
+    await _await_job(job, request)
     runner.forget(job)
     return _job_answer(job)
 
@@ -210,8 +212,38 @@ async def _in_thread(fn, *args):
 async def validate(request: Request):
     text = await _case_text(request)
     command = _kind(request)
-    case = await _in_thread(_load, request, text, request.query_params.get("uploads"), command)
-    return JSONResponse({"ok": True, **engine.describe(case)})
+    upload_id = request.query_params.get("uploads")
+
+    def work():
+        return engine.describe(_load(request, text, upload_id, command))
+
+    return JSONResponse({"ok": True, **await _while_connected(request, work)})
+
+
+async def _while_connected(request: Request, fn):
+    """``fn()`` in a worker thread, asked to stop (:func:`~trainbridge.errors.stoppable`) as
+    soon as the client leaves: a validation nobody waits for is not computed to its end."""
+    import threading
+
+    from ..errors import Stopped, stoppable
+
+    stop = threading.Event()
+
+    def guarded():
+        with stoppable(stop):
+            return fn()
+
+    task = asyncio.ensure_future(_in_thread(guarded))
+    while not task.done():
+        await asyncio.wait({task}, timeout=0.25)
+        if not task.done() and await request.is_disconnected():
+            stop.set()
+            task.add_done_callback(lambda t: t.cancelled() or t.exception())  # Stopped, unread
+            raise HTTPException(499, "the client left; the work was stopped")
+    try:
+        return task.result()
+    except Stopped:
+        raise HTTPException(503, "the server is stopping") from None
 
 
 def _kind(request: Request) -> str:
