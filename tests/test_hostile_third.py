@@ -293,3 +293,26 @@ def test_train_name_in_mixed_case_found_relative_to_the_case(write_case, tmp_pat
     rc, out, err, _ = cli("run", p)
     assert rc == 0, err
     assert "mixed" in out
+
+
+def test_second_train_cost_refusal_names_the_second_train(write_case):
+    """A second train at 1 km/h, 19 km behind: its window (~7e4 s) is what costs."""
+    p = simple(write_case, train='[train.second]\nname = "hslm-a2"\nspeed_kmh = 1.0\noffset = 19000.0')
+    line = refused("train.second.speed_kmh", "run", p, "--max-work", "1e7")
+    assert "second train" in line
+
+
+def test_warnings_before_a_refusal_are_not_printed(write_case, monkeypatch):
+    """The one line is the only line, whatever numpy said on the way (a command that runs
+    still shows its warnings)."""
+    import warnings
+
+    import trainbridge.cli.run as run_cli
+    from trainbridge.errors import InputError
+
+    def execute(args):
+        warnings.warn("overflow encountered in multiply", RuntimeWarning)
+        raise InputError("bridge.span", "refused after a warning")
+
+    monkeypatch.setattr(run_cli, "execute", execute)
+    refused("bridge.span", "run", simple(write_case))

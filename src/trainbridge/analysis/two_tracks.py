@@ -481,10 +481,16 @@ def cost(structure, first, second: SecondTrain | None, speeds, options=None,
         steps += n
         transient = max(transient, 8.0 * n * (6 * M + 2 * n_out + 1) + 8.0 * _CHUNK * n_tw)
         if n > top[0]:
-            top = (n, f_hi * int(samples_per_period), t_end)
+            top = (n, f_hi * int(samples_per_period), t_end, len(ends) > 1 and ends[1] > ends[0])
     c = Cost(steps, work, ROW_BYTES * v.size, transient, float(v.size), M)
-    return _drivers(c, rate=top[1], rate_field=_frequency_field(structure), duration=top[2],
-                    train=first, speeds=v, dofs=M, dofs_field="bridge.modes")
+    c = _drivers(c, rate=top[1], rate_field=_frequency_field(structure), duration=top[2],
+                 train=first, speeds=v, dofs=M, dofs_field="bridge.modes")
+    if len(top) > 3 and top[3] and c.driver[1] in ("speeds", "train.name"):
+        # the second train ends the window: its speed or its offset made the passage long
+        field = "train.second.speed_kmh" if second.speed is not None else "train.second.offset"
+        c = Cost(c.steps, c.work, c.kept, c.transient, c.passages, c.dofs,
+                 (c.driver[0], field, f"the second train's window of {top[2]:.3g} s"))
+    return c
 
 
 def run_two_tracks(case, progress=False, *, max_work=None, max_memory=None):

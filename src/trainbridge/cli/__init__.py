@@ -61,16 +61,23 @@ def main(argv=None) -> int:
     if args.command is None:
         parser.print_help()
         return 2
+    import warnings
+
     from ..errors import InputError
 
-    try:
-        return int(importlib.import_module(COMMANDS[args.command][0]).execute(args) or 0)
-    except InputError as exc:
-        print(f"trainbridge: error: {exc}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print("trainbridge: interrupted", file=sys.stderr)
-        return 130
+    with warnings.catch_warnings(record=True) as caught:  # held until the command's end
+        warnings.simplefilter("default")
+        try:
+            status = int(importlib.import_module(COMMANDS[args.command][0]).execute(args) or 0)
+        except InputError as exc:  # the one line is the only line: its warnings are dropped
+            print(f"trainbridge: error: {exc}", file=sys.stderr)
+            return 2
+        except KeyboardInterrupt:
+            print("trainbridge: interrupted", file=sys.stderr)
+            return 130
+    for w in caught:  # a command that ran: its warnings, as they would have been shown
+        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    return status
 
 
 if __name__ == "__main__":  # pragma: no cover
