@@ -316,3 +316,22 @@ def test_warnings_before_a_refusal_are_not_printed(write_case, monkeypatch):
 
     monkeypatch.setattr(run_cli, "execute", execute)
     refused("bridge.span", "run", simple(write_case))
+
+
+def test_study_run_on_a_database_of_another_program(write_case, tmp_path):
+    import sqlite3
+
+    study = write_case('[study]\nname = "small"\nkind = "dimensionless"\n[fixed]\naxles = 3\n'
+                       "mu = 0.01\nld = 1.0\n[grid]\neta = [1.0, 2.0]\n", name="study.toml")
+    db = tmp_path / "other.sqlite"
+    con = sqlite3.connect(db)
+    con.execute("CREATE TABLE studies (id INTEGER, title TEXT)")
+    con.commit()
+    con.close()
+    line = refused("db", "study", "run", study, "--db", db)
+    assert "other.sqlite" in line
+
+
+def test_study_file_nested_50000_deep(write_case, tmp_path):
+    study = write_case("x = " + "[" * 50_000 + "]" * 50_000 + "\n", name="study.toml")
+    refused("study", "study", "run", study, "--db", tmp_path / "s.sqlite")
