@@ -28,8 +28,18 @@ COMMANDS = {
 }
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with the one-line refusal of every other bad input (no usage block)."""
+
+    def error(self, message):
+        if message.startswith("argument ") and ": " in message:
+            message = message[len("argument "):]  # "--maintenance: invalid choice: ..."
+        self.exit(2, f"trainbridge: error: {message} (see trainbridge {self.prog.split()[-1]} --help)\n"
+                  if self.prog != "trainbridge" else f"trainbridge: error: {message}\n")
+
+
 def _parser(command: str | None) -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="trainbridge",
         description="Dynamic analysis of high-speed railway bridges under train passage.",
     )
@@ -51,16 +61,23 @@ def main(argv=None) -> int:
     if args.command is None:
         parser.print_help()
         return 2
+    import warnings
+
     from ..errors import InputError
 
-    try:
-        return int(importlib.import_module(COMMANDS[args.command][0]).execute(args) or 0)
-    except InputError as exc:
-        print(f"trainbridge: error: {exc}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print("trainbridge: interrupted", file=sys.stderr)
-        return 130
+    with warnings.catch_warnings(record=True) as caught:  # held until the command's end
+        warnings.simplefilter("default")
+        try:
+            status = int(importlib.import_module(COMMANDS[args.command][0]).execute(args) or 0)
+        except InputError as exc:  # the one line is the only line: its warnings are dropped
+            print(f"trainbridge: error: {exc}", file=sys.stderr)
+            return 2
+        except KeyboardInterrupt:
+            print("trainbridge: interrupted", file=sys.stderr)
+            return 130
+    for w in caught:  # a command that ran: its warnings, as they would have been shown
+        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    return status
 
 
 if __name__ == "__main__":  # pragma: no cover
