@@ -21,6 +21,10 @@ The solver functions follow one signature::
 
 with speeds in m/s and one row per speed (:mod:`trainbridge.rows`).
 
+What a model can compute besides a passage is said by its capabilities
+(``torsion``, ``reading_points``, ``superposable``): the case file, the web
+form and the analyses ask :func:`models_with` instead of listing names.
+
 Adding a model: one :class:`Model` entry in :data:`MODELS` plus its solver.
 
 This module is a leaf: it imports nothing from trainbridge but the errors.
@@ -71,6 +75,13 @@ class Model:
         ``"module:function"`` of the cost estimator
         ``fn(bridge, train, speeds, options, history) -> Cost`` (time steps, DOFs,
         memory; :mod:`trainbridge.solvers.cost`), read before anything runs.
+    torsion : bool
+        Takes a deck with torsion modes (a train off the deck axis twists it).
+    reading_points : bool
+        Reads several points in one passage (``[output] positions``).
+    superposable : bool
+        The response is linear in the train: two trains at once are the sum of
+        their passages (``[train.second]``).
     """
 
     name: str
@@ -84,6 +95,9 @@ class Model:
     description: str
     sweep_kwargs: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
     cost: str | None = None
+    torsion: bool = False
+    reading_points: bool = False
+    superposable: bool = False
 
     def __post_init__(self):
         if self.train_kind not in TRAIN_KINDS:
@@ -155,6 +169,9 @@ MODELS = MappingProxyType(
                 contact_laws=("permanent",),
                 description="travelling loads (TLM): constant axle loads, closed-form modal response",
                 cost=f"{_COST}:moving_loads",
+                torsion=True,
+                reading_points=True,
+                superposable=True,
             ),
             Model(
                 name="sim",
@@ -168,6 +185,8 @@ MODELS = MappingProxyType(
                 description="simplified interaction model (SIM): wheelset, primary suspension, "
                 "half-bogie per axle",
                 cost=f"{_COST}:coupled",
+                torsion=True,
+                reading_points=True,
             ),
             Model(
                 name="dim",
@@ -181,6 +200,8 @@ MODELS = MappingProxyType(
                 description="detailed interaction model (DIM): car bodies, bogies, wheelsets, "
                 "both suspensions",
                 cost=f"{_COST}:coupled",
+                torsion=True,
+                reading_points=True,
             ),
             Model(
                 name="der",
@@ -247,6 +268,17 @@ def train_kind(model_or_kind, field: str = "train.model") -> str:
     if isinstance(model_or_kind, str) and model_or_kind in TRAIN_KINDS:
         return model_or_kind
     return get_model(model_or_kind, field).train_kind
+
+
+CAPABILITIES = ("torsion", "reading_points", "superposable")
+"""What a model may be asked besides a passage (:class:`Model` attributes)."""
+
+
+def models_with(capability: str) -> tuple:
+    """Names of the models that have ``capability`` (one of :data:`CAPABILITIES`)."""
+    if capability not in CAPABILITIES:
+        raise ValueError(f"unknown capability {capability!r}; known: {', '.join(CAPABILITIES)}")
+    return tuple(m.name for m in MODELS.values() if getattr(m, capability))
 
 
 def models_of_kind(kind: str) -> tuple:
