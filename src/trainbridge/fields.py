@@ -218,6 +218,12 @@ class Table(BaseModel):
         return {k: getattr(self, k) for k in self.model_fields_set}
 
 
+def dotted(loc) -> str:
+    """A key's location as written in messages: ``fatigue.traffic[0].per_day``."""
+    out = ""
+    for part in loc:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else part)
+    return out
 
 
 def input_error(exc: ValidationError, order=(), skip=(), hint=None) -> InputError:
@@ -240,14 +246,13 @@ def input_error(exc: ValidationError, order=(), skip=(), hint=None) -> InputErro
     error = (err.get("ctx") or {}).get("error")
     if isinstance(error, InputError):
         return error
-    loc = [p for i, p in enumerate(err["loc"])
-           if isinstance(p, str) and not (i == 1 and p in skip)]
-    field = ".".join(loc) or "case"
+    loc = [p for i, p in enumerate(err["loc"]) if not (i == 1 and p in skip)]
+    field = dotted(loc) or "case"
     kind = err["type"]
     suffix = hint(kind, loc) if hint is not None and loc else ""
     if kind == "extra_forbidden":
         *table, key = loc
-        return InputError(field, f"unknown key {key!r} in [{'.'.join(table)}]{suffix}")
+        return InputError(field, f"unknown key {key!r} in [{dotted(table)}]{suffix}")
     if kind == "missing":
         if len(loc) == 1:
             return InputError(field, f"missing table [{field}]")

@@ -26,7 +26,36 @@ from ..models import get_model, models_with, quoted
 from ..structures.factory import make_bridge, params_of
 from .schema import MAX_SPEEDS, TABLES, CaseFile, validate_case
 
-__all__ = ["MAX_SPEEDS", "TABLES", "Case", "load_case", "parse_case"]
+__all__ = ["MAX_SPEEDS", "TABLES", "Case", "FatigueSpec", "TrafficSpec", "load_case", "parse_case"]
+
+COMMANDS = ("run", "check", "fatigue")
+"""What reads a case: ``run`` needs damping, [train] and [speeds]; ``check`` may omit all
+three; ``fatigue`` needs damping and [fatigue], takes [train] only for ``model``."""
+
+
+@dataclass(frozen=True)
+class TrafficSpec:
+    """One train type of the fatigue traffic.
+
+    ``train``: library name (lower case); ``per_day``: trains per day;
+    ``speed_kmh``: its speed [km/h], ``None`` for the train's own speed.
+    """
+
+    train: str
+    per_day: float
+    speed_kmh: float | None = None
+
+
+@dataclass(frozen=True)
+class FatigueSpec:
+    """The ``[fatigue]`` table: the traffic, the design life [years], the section modulus
+    ``W`` [m^3] at the reading point (stress = M / W) and the detail category
+    ``Delta sigma_C`` [N/mm^2] of EN 1993-1-9."""
+
+    traffic: tuple
+    design_life_years: float
+    section_modulus: float
+    detail_category: float
 
 
 @dataclass(frozen=True, eq=False)
@@ -65,6 +94,8 @@ class Case:
         Values accepted outside the usual ranges of the models (:mod:`trainbridge.plausibility`).
     second : SecondTrain or None
         ``[train.second]``: the train on the other track (:mod:`trainbridge.analysis.two_tracks`).
+    fatigue : FatigueSpec or None
+        ``[fatigue]`` (only for ``command="fatigue"``).
     """
 
     path: Path | None
@@ -82,6 +113,7 @@ class Case:
     eccentricity: float = 0.0
     notes: tuple = ()
     second: object = None
+    fatigue: FatigueSpec | None = None
 
     @property
     def base_dir(self) -> Path:
@@ -207,12 +239,17 @@ def parse_case(data: dict, base_dir=None, command: str = "run", path=None) -> Ca
     """Validate a parsed case ``data`` (a dict from TOML) into a :class:`Case`.
 
     ``command="run"`` requires ``[bridge] damping``, ``[train]`` and ``[speeds]``;
-    ``command="check"`` lets all three be omitted (the check chooses them).
+    ``command="check"`` lets all three be omitted (the check chooses them);
+    ``command="fatigue"`` needs ``[fatigue]`` and damping, takes ``[train]`` only for
+    ``model`` and no ``[speeds]`` (:class:`FatigueSpec` on the case).
     """
     from ..trains.resolve import resolve_train
 
+    if command not in COMMANDS:
+        raise ValueError(f"unknown command {command!r}; known: {', '.join(COMMANDS)}")
     base = Path(base_dir) if base_dir is not None else Path(".")
-    cf = validate_case(data)
+    cf = validate_case(data, command)
+    _tables_for(cf, command)
     params = params_of(cf.bridge, base)
     if params["damping"] is None:
         if command != "check":
@@ -222,7 +259,7 @@ def parse_case(data: dict, base_dir=None, command: str = "run", path=None) -> Ca
     else:
         bridge = make_bridge(params)
     tt = cf.train
-    if tt is None and command != "check":
+    if tt is None and command == "run":
         raise InputError("train", "missing table [train]")
     ecc = _eccentricities(cf, params)
     if bridge is not None:
@@ -234,7 +271,7 @@ def parse_case(data: dict, base_dir=None, command: str = "run", path=None) -> Ca
             raise InputError(f"train.{k}", 'only used with name = "hslm-b"')
     trains = [resolve_train(_span_train(s, tt, params), model) for s in specs]
     trains = _distributed(trains, model, cf.track)
-    if cf.speeds is None and command != "check":
+    if cf.speeds is None and command == "run":
         raise InputError("speeds", "missing table [speeds]")
     kmh, ms = _speeds(cf.speeds) if cf.speeds is not None else (None, None)
     notes = _plausible(params, trains, model, kmh, cf)
@@ -257,7 +294,44 @@ def parse_case(data: dict, base_dir=None, command: str = "run", path=None) -> Ca
         raw=data,
         notes=tuple(notes),
         second=second,
+        fatigue=_fatigue(cf.fatigue),
     )
+
+
+def _tables_for(cf: CaseFile, command: str) -> None:
+    """The tables a command does not read are refused (a table given is used)."""
+    if command != "fatigue":
+        if cf.fatigue is not None:
+            raise InputError("fatigue", f"[fatigue] is read by `trainbridge fatigue`, not by "
+                             f"`trainbridge {command}`")
+        return
+    if cf.fatigue is None:
+        raise InputError("fatigue", "a fatigue case needs a [fatigue] table (traffic, "
+                         "design_life_years, section_modulus, detail_category)")
+    for table, why in (("speeds", "the speeds come from fatigue.traffic"),
+                       ("check", "it belongs to `trainbridge check`")):
+        if getattr(cf, table) is not None:
+            raise InputError(table, f"[{table}] is not used by `trainbridge fatigue`: {why}")
+    if cf.output is not None and cf.output.positions is not None:
+        raise InputError("output.positions", "a fatigue case reads one point: give [output] position")
+
+
+def _fatigue(table) -> FatigueSpec | None:
+    """``[fatigue]`` -> :class:`FatigueSpec`, each train looked up in the library."""
+    if table is None:
+        return None
+    from ..trains.library import axle_train
+
+    traffic = []
+    for i, t in enumerate(table.traffic):
+        name = t.train.strip().lower()
+        try:
+            axle_train(name)
+        except InputError as exc:
+            raise InputError(f"fatigue.traffic[{i}].train", exc.reason) from None
+        traffic.append(TrafficSpec(name, t.per_day, t.speed_kmh))
+    return FatigueSpec(tuple(traffic), table.design_life_years, table.section_modulus,
+                       table.detail_category)
 
 
 def _second_train(t, base_dir: Path, model: str, params: dict):

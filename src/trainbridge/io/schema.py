@@ -3,8 +3,8 @@
 Every table of a case file is a pydantic model below; :func:`validate_case`
 checks a parsed TOML document against them and returns the typed tables
 (:class:`CaseFile`), :func:`case_json_schema` gives the same description as a
-JSON Schema (the web form is built from it) and :func:`key_reference` as the
-key reference of docs/case-file.md.
+JSON Schema (the web form is built from it, and the key reference
+docs/case-file.md by :mod:`trainbridge.io.case_reference`).
 
 What the schema checks: unknown tables and keys (by name, they are usually
 typos), the type of every value, its range (positive lengths, fractions in
@@ -31,6 +31,7 @@ from pydantic import (
     ConfigDict,
     Field,
     ValidationError,
+    ValidationInfo,
     WithJsonSchema,
     model_validator,
 )
@@ -111,7 +112,13 @@ class Train(Table):
     second: SecondTrain | None = None
 
     @model_validator(mode="after")
-    def _some_train(self):
+    def _some_train(self, info: ValidationInfo):
+        if (info.context or {}).get("command") == "fatigue":
+            other = sorted(self.model_fields_set - {"model"})
+            if other:
+                raise InputError(f"train.{other[0]}", "a fatigue case takes only [train] model "
+                                 "(the trains come from fatigue.traffic)")
+            return self
         if self.name is None and self.file is None:
             raise InputError("train.name", "give a train name (or a list of names) or a train file")
         return self
@@ -278,6 +285,42 @@ class Check(Table):
         return out
 
 
+class Traffic(Table):
+    """One train type of the ``[fatigue]`` traffic."""
+
+    train: text("a train of the library", "a train name")
+    per_day: number("trains of this type per day", ge=0.0)
+    speed_kmh: number("its speed (default: the train's own, for the fatigue trains of "
+                      "EN 1991-2 Annex D)", "km/h", gt=0.0) | None = None
+
+
+def _traffic(value):
+    if not isinstance(value, list) or not value:
+        raise fail(f"expected a non-empty list of {{train, per_day, speed_kmh}}, got {value!r}")
+    return value
+
+
+FATIGUE_MISSING = {
+    "traffic": "the traffic, a list of {train, per_day, speed_kmh}",
+    "design_life_years": "the design life [years]",
+    "section_modulus": "the section modulus W [m3] at the reading point (stress = M / W)",
+    "detail_category": "the detail category of EN 1993-1-9 [N/mm2]",
+}
+
+
+class Fatigue(Table):
+    """``[fatigue]``: the fatigue verification (``trainbridge fatigue``), EN 1993-1-9."""
+
+    traffic: Annotated[tuple[Traffic, ...], BeforeValidator(_traffic),
+                       Field(description="the traffic: one table per train type",
+                             json_schema_extra={"minItems": 1})]
+    design_life_years: number("design life", "years", gt=0.0)
+    section_modulus: number("section modulus W at the reading point (stress = M / W)", "m3",
+                            gt=0.0)
+    detail_category: number("detail category Delta sigma_C of EN 1993-1-9 (stress range at "
+                            "2e6 cycles)", "N/mm2", gt=0.0)
+
+
 TABLES = {
     "bridge": "the structure",
     "train": "the trains and the model",
@@ -286,6 +329,7 @@ TABLES = {
     "analysis": "how the passage is computed",
     "track": "rail irregularities and load distribution",
     "check": "the EN 1991-2 check",
+    "fatigue": "the fatigue verification",
 }
 
 
@@ -302,13 +346,18 @@ class CaseFile(Table):
     analysis: Analysis | None = None
     track: Track | None = None
     check: Check | None = None
+    fatigue: Fatigue | None = None
 
 
 # ---------------------------------------------------------------------------
 # entry points
 # ---------------------------------------------------------------------------
-def validate_case(data) -> CaseFile:
-    """The typed tables of a parsed case file; InputError naming the first bad key."""
+def validate_case(data, command: str = "run") -> CaseFile:
+    """The typed tables of a parsed case file; InputError naming the first bad key.
+
+    ``command``: the command that reads the case (``"fatigue"``: ``[train]``
+    takes only ``model``).
+    """
     if not isinstance(data, dict):
         raise InputError("case", "a case file must be a TOML table")
     for k, v in data.items():
@@ -318,11 +367,19 @@ def validate_case(data) -> CaseFile:
             raise InputError(k, f"unknown top-level key {k!r} (keys belong in tables: "
                              f"{', '.join(TABLES)})")
     try:
-        return CaseFile.model_validate(data)
+        return CaseFile.model_validate(data, context={"command": command})
     except ValidationError as exc:
         raise input_error(exc, order=tuple(TABLES), skip=tuple(BRIDGE_TYPES),
-                          hint=lambda kind, loc: bridge_hint(kind, loc, data.get("bridge"))
-                          if loc[0] == "bridge" else "") from None
+                          hint=lambda kind, loc: _hint(kind, loc, data)) from None
+
+
+def _hint(kind: str, loc: list, data: dict) -> str:
+    """What a message on an unknown or a missing key adds."""
+    if loc[0] == "bridge":
+        return bridge_hint(kind, loc, data.get("bridge"))
+    if kind == "missing" and loc[0] == "fatigue" and len(loc) == 2:
+        return f": {FATIGUE_MISSING[loc[1]]}"
+    return ""
 
 
 def case_json_schema() -> dict:

@@ -4,15 +4,17 @@ Types and keys (units as in the file)::
 
     type = "simply-supported" (default)
         span [m], mass_per_length [kg/m], frequency [Hz] | bending_stiffness [N m2]
-        (exactly one), damping, modes (default 1)
+        (exactly one; a list of one value per span is accepted), damping, modes (default 1)
     type = "continuous"
         spans [m] (list), mass_per_length [kg/m] and bending_stiffness [N m2]
-        (one value or one per span), supports (list of "pinned" | "fixed",
-        len(spans) + 1, default all pinned), damping, modes (default 1)
+        (one value or one per span), supports (list of "pinned" | "fixed" | a
+        vertical spring stiffness [N/m], len(spans) + 1, default all pinned),
+        damping, modes (default 1)
     type = "modes"
         file (CSV: position,mode_1,...; relative to the case file),
         frequencies [Hz] and modal_masses [kg] (one per shape column),
-        damping, modes (default: every column)
+        damping, modes (default: every column), moment_file (optional, modal
+        bending moments in the same form as file)
 
 Torsion (types simply-supported and continuous; all three or none)::
 
@@ -51,9 +53,11 @@ def bridge_params(table: dict, base_dir=None) -> dict:
 def params_of(table, base_dir=None) -> dict:
     """The keyword values of a validated ``[bridge]`` table (see :func:`bridge_params`)."""
     p = {"type": table.type, **table.given(), "damping": table.damping, "modes": table.modes}
-    if "file" in p:
-        path = Path(p["file"])
-        p["file"] = path if path.is_absolute() else Path(base_dir if base_dir is not None else ".") / path
+    base = Path(base_dir if base_dir is not None else ".")
+    for key in ("file", "moment_file"):
+        if key in p:
+            path = Path(p[key])
+            p[key] = path if path.is_absolute() else base / path
     return p
 
 

@@ -115,16 +115,26 @@ class _Torsion(_Bridge):
         return {k: getattr(self, k) for k in TORSION_KEYS if getattr(self, k) is not None}
 
 
+def _one_span(value, field: str):
+    """A per-span list of a single span is its one value."""
+    if isinstance(value, tuple):
+        if len(value) != 1:
+            raise InputError(f"bridge.{field}", f"{len(value)} values given for 1 span "
+                             "(a simply supported deck has one span)")
+        return value[0]
+    return value
+
+
 class SimplySupported(_Torsion):
     """``type = "simply-supported"``: one span on two pinned supports, sine modes."""
 
     type: choice("bridge type", ["simply-supported"]) = "simply-supported"
     span: number("span length", "m", gt=0.0)
-    mass_per_length: number("mass per length of the deck", "kg/m", gt=0.0)
+    mass_per_length: number_or_list("mass per length of the deck", "kg/m", per="span", gt=0.0)
     frequency: number("first natural frequency (give this or bending_stiffness)", "Hz",
                       gt=0.0) | None = None
-    bending_stiffness: number("bending stiffness EI (give this or frequency)", "N m2",
-                              gt=0.0) | None = None
+    bending_stiffness: number_or_list("bending stiffness EI (give this or frequency)", "N m2",
+                                      per="span", gt=0.0) | None = None
     damping: Damping | None = None
     modes: modes_count("number of bending modes kept", MAX_MODES) = 1
     half_width: HalfWidth | None = None
@@ -136,6 +146,8 @@ class SimplySupported(_Torsion):
     def _stiffness(self):
         if (self.frequency is None) == (self.bending_stiffness is None):
             raise InputError("bridge.frequency", "give exactly one of frequency and bending_stiffness")
+        for key in ("mass_per_length", "bending_stiffness"):
+            object.__setattr__(self, key, _one_span(getattr(self, key), key))
         return self
 
 
@@ -165,6 +177,9 @@ class Modes(_Bridge):
                          what="frequencies [Hz]", gt=0.0)
     modal_masses: numbers("modal mass of each shape column (int m phi^2 dx)", "kg",
                           what="modal masses [kg]", gt=0.0)
+    moment_file: text("modal bending moments [N m per unit modal coordinate]: a file of the "
+                      "same form as file (same positions, one column per mode; relative to the "
+                      "case file)", "a file name", format="path") | None = None
     damping: Damping | None = None
     modes: modes_count("number of modes kept (default: every column)", MAX_MODES) | None = None
     half_width: HalfWidth | None = None
@@ -173,6 +188,9 @@ class Modes(_Bridge):
     def structure_keys(cls, params: dict) -> dict:
         p = dict(params)
         p["path"] = p.pop("file")
+        if p.pop("moment_file", None) is not None:
+            raise InputError("bridge.moment_file", "bending moments of a modes bridge are not "
+                             "computed by this version of trainbridge (remove the key)")
         return p
 
 
