@@ -24,7 +24,7 @@ def fail(reason: str):
     return PydanticCustomError("trainbridge", "{reason}", {"reason": reason})
 
 
-def _bounds_reason(x: float, gt=None, ge=None, lt=None, le=None, what="") -> str | None:
+def _bounds_reason(x: float, gt=None, ge=None, lt=None, le=None) -> str | None:
     if gt is not None and not x > gt:
         return f"must be positive, got {x!r}" if gt == 0 else f"must be above {gt:g}, got {x!r}"
     if ge is not None and not x >= ge:
@@ -226,14 +226,15 @@ def dotted(loc) -> str:
     return out
 
 
-def input_error(exc: ValidationError, order=(), skip=(), hint=None) -> InputError:
+def input_error(exc: ValidationError, order=(), skip=(), hint=None, prefix=()) -> InputError:
     """The first error of a validation as an InputError naming the key as in the file.
 
     ``order``: table names, reported in that order (unknown keys of a table
     before its other errors); ``skip``: the tags of a union of tables (a
     location part right after the table's name that is no key); ``hint(kind, loc)``: a suffix for an unknown
-    (``"extra_forbidden"``) or a ``"missing"`` key. An InputError raised by a
-    table's own rule is returned as it is.
+    (``"extra_forbidden"``) or a ``"missing"`` key; ``prefix``: the location of the
+    validated table in the file. An InputError raised by a table's own rule is
+    returned as it is.
     """
 
     def rank(err):
@@ -246,7 +247,7 @@ def input_error(exc: ValidationError, order=(), skip=(), hint=None) -> InputErro
     error = (err.get("ctx") or {}).get("error")
     if isinstance(error, InputError):
         return error
-    loc = [p for i, p in enumerate(err["loc"]) if not (i == 1 and p in skip)]
+    loc = [*prefix, *(p for i, p in enumerate(err["loc"]) if not (i == 1 and p in skip))]
     field = dotted(loc) or "case"
     kind = err["type"]
     suffix = hint(kind, loc) if hint is not None and loc else ""

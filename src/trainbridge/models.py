@@ -25,7 +25,8 @@ What a model can compute besides a passage is said by its capabilities
 (``torsion``, ``reading_points``, ``superposable``): the case file, the web
 form and the analyses ask :func:`models_with` instead of listing names.
 
-Adding a model: one :class:`Model` entry in :data:`MODELS` plus its solver.
+Adding a model: its solver module plus one :class:`Model` entry in :data:`MODELS`
+(or one :func:`register` call from outside the package).
 
 This module is a leaf: it imports nothing from trainbridge but the errors.
 """
@@ -154,7 +155,7 @@ _COUPLED = "trainbridge.solvers.coupled"
 _ERRI = "trainbridge.solvers.erri"
 _COST = "trainbridge.solvers.cost"
 
-MODELS = MappingProxyType(
+_REGISTRY = (
     {
         m.name: m
         for m in (
@@ -232,12 +233,36 @@ MODELS = MappingProxyType(
         )
     }
 )
-"""Model name -> :class:`Model`, in the order help texts list them."""
+
+MODELS = MappingProxyType(_REGISTRY)
+"""Model name -> :class:`Model`, in the order help texts list them (read-only; add with
+:func:`register`)."""
 
 _LOOKUP = {
     **{m.name: m for m in MODELS.values()},
     **{a: m for m in MODELS.values() for a in m.aliases},
 }
+
+
+def register(model: Model) -> Model:
+    """Add ``model`` to the registry (a new model: its solver module and this one call).
+
+    The case file, the sweeps and the web page's model list read the registry when
+    they run, so the model is usable at once. Names and aliases must be new.
+    """
+    taken = [n for n in (model.name, *model.aliases) if n in _LOOKUP]
+    if taken:
+        raise ValueError(f"model name {taken[0]!r} is already registered")
+    _REGISTRY[model.name] = model
+    _LOOKUP.update({n: model for n in (model.name, *model.aliases)})
+    return model
+
+
+def unregister(name: str) -> None:
+    """Remove a model added by :func:`register` (tests)."""
+    model = _REGISTRY.pop(name)
+    for n in (model.name, *model.aliases):
+        _LOOKUP.pop(n, None)
 
 
 def model_names() -> tuple:
@@ -279,6 +304,27 @@ def models_with(capability: str) -> tuple:
     if capability not in CAPABILITIES:
         raise ValueError(f"unknown capability {capability!r}; known: {', '.join(CAPABILITIES)}")
     return tuple(m.name for m in MODELS.values() if getattr(m, capability))
+
+
+def capabilities() -> dict:
+    """What each model offers, for choices in a user interface (the web page's model list).
+
+    ``{name: {"description", "aliases", "train_kind", "histories", "contact_forces",
+    "contact_laws", "torsion", "reading_points", "superposable"}}`` in registry order,
+    plain JSON values.
+    """
+    return {
+        m.name: {
+            "description": m.description,
+            "aliases": list(m.aliases),
+            "train_kind": m.train_kind,
+            "histories": m.histories,
+            "contact_forces": m.contact_forces,
+            "contact_laws": list(m.contact_laws),
+            **{c: getattr(m, c) for c in CAPABILITIES},
+        }
+        for m in MODELS.values()
+    }
 
 
 def models_of_kind(kind: str) -> tuple:

@@ -14,8 +14,6 @@ Vehicle), ``speeds`` [m/s] a 1-D array, ``options`` an
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from ..errors import InputError
@@ -124,11 +122,6 @@ def sweep(
         if bar is not None:
             bar.close()
     return SweepResult(model=m.name, trains=tuple(t.name for t in resolved), speeds=v, rows=rows)
-
-
-def is_finite_number(x) -> bool:
-    """True for a finite int/float that is not a bool."""
-    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
 
 
 def run_case(case, progress=False, *, max_work=None, max_memory=None) -> SweepResult:

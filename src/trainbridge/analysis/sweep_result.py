@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..codes.en1990_a2 import BALLASTED_LIMIT
 from ..rows import speed_kmh
 
 
@@ -142,13 +143,13 @@ class SweepResult:
             w.writeheader()
             w.writerows(self.rows)
 
-    def plot(self, ax=None, limit: float | None = 3.5, **kwargs):
+    def plot(self, ax=None, limit: float | None = BALLASTED_LIMIT, **kwargs):
         """Max acceleration against speed per train, the envelope and the ``limit`` line [m/s^2]."""
         from ..plotting.envelope import plot_envelope
 
         return plot_envelope(self, ax=ax, limit=limit, **kwargs)
 
-    def save_plot(self, path, limit: float | None = 3.5) -> None:
+    def save_plot(self, path, limit: float | None = BALLASTED_LIMIT) -> None:
         """Write the acceleration and displacement envelopes to an image file ``path``."""
         from ..plotting.envelope import save_envelope
 

@@ -33,6 +33,7 @@ def _parser(command: str | None) -> argparse.ArgumentParser:
         prog="trainbridge",
         description="Dynamic analysis of high-speed railway bridges under train passage.",
     )
+    parser.add_argument("--version", action="version", version=f"trainbridge {_version()}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name, (module, help_) in COMMANDS.items():
         p = sub.add_parser(name, help=help_, description=help_)
@@ -40,6 +41,11 @@ def _parser(command: str | None) -> argparse.ArgumentParser:
             importlib.import_module(module).add_arguments(p)
     return parser
 
+
+def _version() -> str:
+    from ..version import version
+
+    return version()
 
 
 def main(argv=None) -> int:

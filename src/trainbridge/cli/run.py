@@ -22,8 +22,7 @@ import json
 import math
 import sys
 
-ACCELERATION_LIMIT = 3.5
-"""Ballasted-track deck acceleration limit [m/s^2] (EN 1990 Annex A2, A2.4.4.2.1)."""
+from ..codes.en1990_a2 import BALLASTED_LIMIT as ACCELERATION_LIMIT
 
 
 def add_arguments(parser) -> None:

@@ -43,9 +43,16 @@ def track_form(track: str) -> str:
     return track.strip().lower()
 
 
+ACCELERATION_LIMITS = {"ballasted": 3.5, "direct-fastening": 5.0}
+"""Deck acceleration limit [m/s^2] per track form, EN 1990 A2.4.4.2.1(4)P."""
+
+BALLASTED_LIMIT = ACCELERATION_LIMITS["ballasted"]
+"""The ballasted-track limit [m/s^2]: the line drawn on envelopes and quoted by ``trainbridge run``."""
+
+
 def acceleration_limit(track: str) -> float:
     """Deck acceleration limit [m/s^2], EN 1990 A2.4.4.2.1(4)P: 3.5 ballasted, 5.0 direct fastening."""
-    return {"ballasted": 3.5, "direct-fastening": 5.0}[track_form(track)]
+    return ACCELERATION_LIMITS[track_form(track)]
 
 
 def frequency_cutoff(n0: float, n3: float | None = None) -> float:

@@ -43,7 +43,7 @@ from ..errors import InputError
 from ..fields import Table, choice, fail, flag, input_error, integer, number, numbers, text, texts
 from ..models import CONTACT_LAWS, MODELS, get_model
 from ..options import KINEMATICS
-from ..structures.tables import BRIDGE_TYPES, BridgeTable, bridge_hint
+from ..structures.tables import BridgeTable, bridge_hint
 from ..trains.distribution import DISTRIBUTIONS
 from ..trains.library import BUILTIN, REAL
 
@@ -61,12 +61,18 @@ def _model_name(value):
     return get_model(value, "train.model").name  # the registry's words for unknown names
 
 
+def _model_choices(schema: dict) -> None:
+    """The registered models, read when the JSON Schema is made (a new model appears in it)."""
+    schema["enum"] = list(MODELS)
+    schema["descriptions"] = {m.name: m.description for m in MODELS.values()}
+    schema["aliases"] = {a: m.name for m in MODELS.values() for a in m.aliases}
+
+
 ModelName = Annotated[
-    Literal[tuple(MODELS)],
+    str,
     BeforeValidator(_model_name),
     Field(description="how the passage is computed (aliases such as \"tlm\" accepted)",
-          json_schema_extra={"descriptions": {m.name: m.description for m in MODELS.values()},
-                             "aliases": {a: m.name for m in MODELS.values() for a in m.aliases}}),
+          json_schema_extra=_model_choices),
 ]
 
 
@@ -369,14 +375,13 @@ def validate_case(data, command: str = "run") -> CaseFile:
     try:
         return CaseFile.model_validate(data, context={"command": command})
     except ValidationError as exc:
-        raise input_error(exc, order=tuple(TABLES), skip=tuple(BRIDGE_TYPES),
-                          hint=lambda kind, loc: _hint(kind, loc, data)) from None
+        raise input_error(exc, order=tuple(TABLES), hint=lambda kind, loc: _hint(kind, loc, data)) from None
 
 
 def _hint(kind: str, loc: list, data: dict) -> str:
     """What a message on an unknown or a missing key adds."""
     if loc[0] == "bridge":
-        return bridge_hint(kind, loc, data.get("bridge"))
+        return bridge_hint(kind, data.get("bridge"))
     if kind == "missing" and loc[0] == "fatigue" and len(loc) == 2:
         return f": {FATIGUE_MISSING[loc[1]]}"
     return ""

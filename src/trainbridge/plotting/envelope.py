@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..codes.en1990_a2 import BALLASTED_LIMIT
+
 
 def _pyplot():
     import matplotlib
@@ -20,7 +22,7 @@ def _pyplot():
 def plot_envelope(
     result,
     ax=None,
-    limit: float | None = 3.5,
+    limit: float | None = BALLASTED_LIMIT,
     displacement: bool = False,
     label_trains: bool | None = None,
 ):
@@ -75,7 +77,7 @@ def plot_envelope(
     return ax
 
 
-def save_envelope(result, path, limit: float | None = 3.5, dpi: int = 120) -> None:
+def save_envelope(result, path, limit: float | None = BALLASTED_LIMIT, dpi: int = 120) -> None:
     """Write the acceleration envelope (top) and displacement envelope (bottom) to ``path`` (PNG)."""
     plt = _pyplot()
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(7.5, 7.0), sharex=True)

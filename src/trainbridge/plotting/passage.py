@@ -6,8 +6,10 @@ is imported here only (Agg backend).
 
 from __future__ import annotations
 
+from ..codes.en1990_a2 import BALLASTED_LIMIT
 
-def plot_passage(result, ax=None, limit: float | None = 3.5):
+
+def plot_passage(result, ax=None, limit: float | None = BALLASTED_LIMIT):
     """Draw ``w(x_out, t)`` [mm] and ``w''(x_out, t)`` [m/s^2] of a PassageResult.
 
     Parameters

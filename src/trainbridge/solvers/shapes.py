@@ -206,11 +206,6 @@ def _double_knots(bridge, knots, phi, dphi, ddphi, kinks):
     return (np.ascontiguousarray(np.insert(knots, idx, kinks)), *out)
 
 
-def output_shapes(bridge, x_out: float) -> np.ndarray:
-    """``phi_i(x_out)``, shape (M,), from the structure itself (exact, not interpolated)."""
-    return np.ascontiguousarray(np.asarray(bridge.shapes(np.array([float(x_out)]))[0], dtype=float))
-
-
 def output_positions(options) -> np.ndarray:
     """Output points as fractions of the bridge length: ``options.positions`` or ``(position,)``."""
     pos = getattr(options, "positions", None)

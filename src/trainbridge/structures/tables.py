@@ -7,24 +7,17 @@ the case file's schema (:mod:`trainbridge.io.schema`) takes :data:`BridgeTable`
 as its ``[bridge]``, and :mod:`trainbridge.structures.factory` builds.
 
 Adding a bridge type: its structure module (satisfying
-:class:`~trainbridge.structures.protocol.Structure`), its table class here
-and one :class:`BridgeType` entry.
+:class:`~trainbridge.structures.protocol.Structure`) with its table (a
+:class:`BridgeKeys` subclass), and one :class:`BridgeType` entry in ``_TYPES``
+(or :func:`register_bridge_type`). The registry is read when a case is
+validated, so the schema, its JSON Schema and the factory know the type at once.
 """
 
-import functools
-import operator
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import (
-    BeforeValidator,
-    Discriminator,
-    Tag,
-    ValidationError,
-    WithJsonSchema,
-    model_validator,
-)
+from pydantic import BeforeValidator, ValidationError, WithJsonSchema, model_validator
 
 from ..errors import InputError
 from ..fields import (
@@ -88,8 +81,9 @@ PolarMass = number("polar mass moment I_p of the deck per length", "kg m2/m", gt
 TorsionModes = modes_count("number of torsion modes kept", MAX_MODES)
 
 
-class _Bridge(Table):
-    """A ``[bridge]`` table."""
+class BridgeKeys(Table):
+    """A ``[bridge]`` table: the base of every bridge type's table (``type``, ``damping`` and
+    ``modes`` are expected by the factory)."""
 
     @classmethod
     def structure_keys(cls, params: dict) -> dict:
@@ -97,7 +91,7 @@ class _Bridge(Table):
         return params
 
 
-class _Torsion(_Bridge):
+class _Torsion(BridgeKeys):
     """A deck that may twist: ``torsional_stiffness``, ``polar_mass_moment``, ``torsion_modes``."""
 
     @model_validator(mode="after")
@@ -167,7 +161,7 @@ class Continuous(_Torsion):
     torsion_modes: TorsionModes | None = None
 
 
-class Modes(_Bridge):
+class Modes(BridgeKeys):
     """``type = "modes"``: mode shapes from a file (an export of a finite-element program)."""
 
     type: choice("bridge type", ["modes"])
@@ -233,7 +227,7 @@ class BridgeType:
         return obj
 
 
-BRIDGE_TYPES = MappingProxyType({
+_TYPES = {
     t.name: t
     for t in (
         BridgeType("simply-supported", SimplySupported, "trainbridge.bridge:Bridge",
@@ -243,29 +237,52 @@ BRIDGE_TYPES = MappingProxyType({
         BridgeType("modes", Modes, "trainbridge.structures.modal:ModalBridge.from_csv",
                    "mode shapes from a file (finite-element export)"),
     )
-})
-"""Bridge type name -> :class:`BridgeType`; the first is the default."""
+}
+BRIDGE_TYPES = MappingProxyType(_TYPES)
+"""Bridge type name -> :class:`BridgeType` (read-only; add with :func:`register_bridge_type`);
+the first is the default."""
 DEFAULT_TYPE = next(iter(BRIDGE_TYPES))
+
+
+def register_bridge_type(entry: BridgeType) -> BridgeType:
+    """Add a bridge type (a new type: its structure module, its table and this one call).
+
+    The case file's ``[bridge]`` table, its JSON Schema and the factory read the
+    registry when they run, so the type is usable at once.
+    """
+    if entry.name in _TYPES:
+        raise ValueError(f"bridge type {entry.name!r} is already registered")
+    if "type" not in entry.table.model_fields:
+        raise ValueError(f"bridge type {entry.name!r}: its table needs a `type` key")
+    _TYPES[entry.name] = entry
+    return entry
+
+
+def unregister_bridge_type(name: str) -> None:
+    """Remove a type added by :func:`register_bridge_type` (tests)."""
+    if name == DEFAULT_TYPE:
+        raise ValueError("the default bridge type cannot be removed")
+    del _TYPES[name]
 
 
 def bridge_type(value) -> str:
     """The type name of a ``[bridge]`` table (default the first type); InputError ``bridge.type``."""
-    if not isinstance(value, dict):
-        return getattr(value, "type", None)
     kind = value.get("type", DEFAULT_TYPE)
     if isinstance(kind, str) and kind.strip().lower() in BRIDGE_TYPES:
         return kind.strip().lower()
     raise InputError("bridge.type", f"must be one of {', '.join(BRIDGE_TYPES)}, got {kind!r}")
 
 
-BridgeTable = Annotated[
-    functools.reduce(operator.or_, (Annotated[t.table, Tag(t.name)] for t in BRIDGE_TYPES.values())),
-    Discriminator(bridge_type),
-]
-"""The ``[bridge]`` table: one of the registered types' tables, chosen by ``type``."""
+class _BridgeChoices:
+    """The JSON Schema of ``[bridge]``: one of the registered types' tables, read when made."""
+
+    @classmethod
+    def __get_pydantic_json_schema__(cls, core_schema, handler):
+        return {"title": "Bridge", "description": "the structure; `type` chooses its keys",
+                "oneOf": [t.table.model_json_schema() for t in BRIDGE_TYPES.values()]}
 
 
-def bridge_hint(kind: str, loc: list, table) -> str:
+def bridge_hint(kind: str, table) -> str:
     """What an unknown or a missing ``[bridge]`` key message adds: the keys of the type."""
     if not isinstance(table, dict):
         return ""
@@ -278,16 +295,17 @@ def bridge_hint(kind: str, loc: list, table) -> str:
     return ""
 
 
-class _BridgeOnly(Table):
-    bridge: BridgeTable
-
-
 def validate_bridge(table):
-    """The ``[bridge]`` table validated on its own: the table of its type, or InputError."""
+    """The ``[bridge]`` table validated: the table of its type, or InputError naming the key."""
     if not isinstance(table, dict):
         raise InputError("bridge", "[bridge] must be a table")
+    entry = BRIDGE_TYPES[bridge_type(table)]
     try:
-        return _BridgeOnly.model_validate({"bridge": table}).bridge
+        return entry.table.model_validate(table)
     except ValidationError as exc:
-        raise input_error(exc, skip=tuple(BRIDGE_TYPES),
-                          hint=lambda kind, loc: bridge_hint(kind, loc, table)) from None
+        raise input_error(exc, prefix=("bridge",),
+                          hint=lambda kind, loc: bridge_hint(kind, table)) from None
+
+
+BridgeTable = Annotated[Any, BeforeValidator(validate_bridge), _BridgeChoices]
+"""The ``[bridge]`` table of the case file: the table of its registered type."""

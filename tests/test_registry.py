@@ -1,0 +1,124 @@
+"""The registries: a new model and a new bridge type are one module plus one entry each.
+
+Each trivial addition is registered here and run through the case file, the
+sweep and the JSON Schema without touching the package (docs/architecture.md
+says which files a real addition touches).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from trainbridge import AxleTrain, Bridge, InputError
+from trainbridge.analysis.sweep import run_case, sweep
+from trainbridge.io.case import parse_case
+from trainbridge.io.schema import case_json_schema
+from trainbridge.models import MODELS, Model, capabilities, get_model, register, unregister
+from trainbridge.structures.tables import BridgeType, register_bridge_type, unregister_bridge_type
+
+TRAIN = {"name": "eurostar"}
+
+
+@pytest.fixture
+def crawl_model():
+    model = register(Model(
+        name="quasi-static", aliases=("crawl",), train_kind="axles",
+        sweep="_trivial_model:sweep_rows", passage=None, histories=False, contact_forces=False,
+        contact_laws=("permanent",), description="quasi-static crawl (no dynamics)"))
+    yield model
+    unregister(model.name)
+
+
+@pytest.fixture
+def sine_modes_type():
+    from _trivial_bridge import SineModesTable
+
+    entry = register_bridge_type(BridgeType("sine-modes", SineModesTable,
+                                            "_trivial_bridge:SineModes",
+                                            "a deck given by the modal data of its sine modes"))
+    yield entry
+    unregister_bridge_type(entry.name)
+
+
+def test_new_model_is_one_module_and_one_entry(crawl_model):
+    # a single axle P on a simply supported span: max static midspan deflection P L^3 / (48 EI)
+    span, ei, p = 20.0, 8.0e10, 2.0e5
+    bridge = Bridge(span=span, mass_per_length=15000.0, bending_stiffness=ei, damping=0.02)
+    rows = sweep(bridge, AxleTrain("one", [0.0], [p]), [50.0, 60.0], model="crawl",
+                 progress=False).rows
+    exact = p * span**3 / (48.0 * ei)
+    assert [r["max_displacement"] for r in rows] == pytest.approx([exact, exact], rel=1e-6)
+    assert all(r["max_acceleration"] == 0.0 for r in rows)
+    # the case file takes its name, and the schema and the web page's list show it
+    case = parse_case({"bridge": {"span": span, "mass_per_length": 15000.0, "bending_stiffness": ei,
+                                  "damping": 0.02},
+                       "train": {"name": "eurostar", "model": "Quasi-Static"},
+                       "speeds": {"values": [200.0]}})
+    assert case.model == "quasi-static"
+    assert "quasi-static" in str(case_json_schema()) and "quasi-static" in capabilities()
+    # capabilities default to none: torsion and several reading points are refused by name
+    with pytest.raises(InputError) as e:
+        parse_case({"bridge": {"span": span, "mass_per_length": 15000.0, "bending_stiffness": ei,
+                               "damping": 0.02},
+                    "train": {"name": "eurostar", "model": "crawl"}, "speeds": {"values": [200.0]},
+                    "output": {"positions": [0.25, 0.5]}})
+    assert e.value.field == "output.positions"
+    assert e.value.reason.endswith("('quasi-static' reads one point)")
+    assert "quasi-static" not in e.value.reason.split("(")[0]  # not among the models that can
+
+
+def test_unregistered_model_is_gone():
+    assert "quasi-static" not in MODELS
+    with pytest.raises(InputError):
+        get_model("crawl")
+
+
+def test_new_bridge_type_is_one_module_and_one_entry(sine_modes_type):
+    # the deck of modal data (L, M_i = m L / 2, f_i = i^2 f_1) is the simply supported span
+    span, m, f1, zeta = 25.0, 22000.0, 6.0, 0.015
+    base = {"train": TRAIN, "speeds": {"values": [280.0, 330.0, 385.0]}}
+    sine = parse_case({"bridge": {"type": "sine-modes", "length": span, "modal_mass": m * span / 2,
+                                  "frequencies": [f1, 4 * f1, 9 * f1], "damping": zeta}, **base})
+    ss = parse_case({"bridge": {"span": span, "mass_per_length": m, "frequency": f1,
+                                "damping": zeta, "modes": 3}, **base})
+    assert np.allclose(sine.bridge.frequencies, ss.bridge.frequencies, rtol=1e-12)
+    a, b = run_case(sine).rows, run_case(ss).rows
+    for key in ("max_displacement", "max_acceleration"):
+        assert [r[key] for r in a] == pytest.approx([r[key] for r in b], rel=1e-9)
+    # its keys are checked, named and documented like the others
+    with pytest.raises(InputError) as e:
+        parse_case({"bridge": {"type": "sine-modes", "length": -1.0, "modal_mass": 1e5,
+                               "frequencies": [5.0], "damping": 0.01}, **base})
+    assert e.value.field == "bridge.length"
+    with pytest.raises(InputError) as e:
+        parse_case({"bridge": {"type": "sine-modes", "span": 20.0, "length": 20.0,
+                               "modal_mass": 1e5, "frequencies": [5.0], "damping": 0.01}, **base})
+    assert e.value.field == "bridge.span" and "'sine-modes' takes length" in e.value.reason
+    assert "modal_mass" in str(case_json_schema())
+
+
+def test_capabilities_of_the_registered_models():
+    caps = capabilities()
+    assert list(caps) == list(MODELS)
+    # linear in the train (two trains superpose) only for constant axle loads with a time history
+    assert [n for n, c in caps.items() if c["superposable"]] == ["moving-loads"]
+    # the ERRI estimates read one point of a deck without torsion
+    for name in ("der", "lir"):
+        assert not caps[name]["torsion"] and not caps[name]["reading_points"]
+    for name in ("moving-loads", "sim", "dim"):
+        assert caps[name]["torsion"] and caps[name]["reading_points"]
+    assert caps["sim"]["contact_laws"] == ["permanent", "unilateral"]
+
+
+def test_version_is_the_distribution_version(capsys):
+    import tomllib
+    from pathlib import Path
+
+    from trainbridge.cli import main
+
+    with pytest.raises(SystemExit) as e:
+        main(["--version"])
+    assert e.value.code == 0
+    project = tomllib.loads((Path(__file__).resolve().parents[1] / "pyproject.toml").read_text())
+    assert capsys.readouterr().out.strip() == f"trainbridge {project['project']['version']}"
