@@ -16,7 +16,7 @@ import pytest
 
 from trainbridge import Bridge
 from trainbridge.analysis import check as check_module
-from trainbridge.analysis.check import WithoutTwist, check, envelope_rows
+from trainbridge.analysis.check import check, envelope_rows
 from trainbridge.analysis.sweep import sweep
 from trainbridge.options import AnalysisOptions
 from trainbridge.solvers.static import static_max_deflection
@@ -102,7 +102,7 @@ def test_envelope_rows_equal_one_sweep_per_point(make, xs, trains, speeds, twist
     ref = reference_rows(structure, trains, speeds, "moving-loads", xs)
     got = envelope_rows(structure, trains, speeds, "moving-loads", AnalysisOptions(), xs)
     assert_same_rows(got, ref, twist_rel)
-    twisted = hasattr(structure, "twist_shapes")
+    twisted = structure.reads_twist
     assert all(("max_twist" in r) == twisted for r in got)
 
 
@@ -121,8 +121,8 @@ def test_envelope_rows_with_the_sim_read_the_twist_once():
 
 def test_without_twist_hides_only_the_twist():
     structure = torsional_deck()
-    view = WithoutTwist(structure)
-    assert not hasattr(view, "twist_shapes")
+    view = structure.without_twist()
+    assert structure.reads_twist and not view.reads_twist and view.torsion
     x = np.linspace(0.0, L, 7)
     np.testing.assert_array_equal(view.shapes(x), structure.shapes(x))
     np.testing.assert_array_equal(view.modal_masses, structure.modal_masses)

@@ -71,12 +71,26 @@ def test_lm71_deflection_closed_form():
 
 
 def test_lm71_deflection_check_entry():
-    b = Bridge(span=15.0, mass_per_length=15000.0, frequency=5.0, modes=1)
+    """The check's entry against the closed form: LM71 centred at midspan (the expression of
+    the test above) times Phi_2 = 1.44 / (sqrt(L_phi) - 0.2) + 0.82 (EN 1991-2 Eq. 6.4,
+    L_phi = L), with EI = m (2 L^2 n0 / pi)^2 from the first frequency."""
+    L, m, n0 = 15.0, 15000.0, 5.0
+    b = Bridge(span=L, mass_per_length=m, frequency=n0, modes=1)
     r = check(bridge=b, line_speed=200 / 3.6, deck="prestressed-concrete", track="ballasted",
               speed_step_kmh=20.0, history=False)
     c = {c.name: c for c in r.checks}["lm71_deflection"]
-    assert c.limit == pytest.approx(15.0 / 600.0)
-    assert c.value == pytest.approx(lm71_max_deflection(b, 7.5) * en1991_2.phi2(15.0))
+    EI = m * (2 * L**2 * n0 / math.pi) ** 2
+    q, P, a = 80e3, 250e3, 3.2
+    lo, hi = L / 2 - a, L / 2
+
+    def prim(s):
+        return 3 * L**2 * s**2 / 2 - s**4
+
+    w = (5 * q * L**4 / (384 * EI) - 2 * q * (prim(hi) - prim(lo)) / (48 * EI)
+         + 2 * sum(P * s * (3 * L**2 - 4 * s**2) / (48 * EI) for s in (L / 2 - 2.4, L / 2 - 0.8)))
+    phi2 = 1.44 / (math.sqrt(L) - 0.2) + 0.82
+    assert c.limit == pytest.approx(L / 600.0)
+    assert c.value == pytest.approx(w * phi2, rel=2e-3)
     assert c.passed == (c.value <= c.limit)
 
 

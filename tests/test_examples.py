@@ -9,6 +9,7 @@ import pytest
 
 import trainbridge as tb
 from trainbridge.io.case import load_case
+from _fe_beam import fe_moving_loads
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
@@ -23,6 +24,14 @@ def test_three_span_case_and_its_documented_peak():
     a9 = [t for t in case.trains if t.name == "hslm-a9"]
     res = tb.sweep(deck, a9, [315.0 / 3.6], case.model, case.options, progress=False)
     assert res.max_acceleration[0, 0] == pytest.approx(4.1132, abs=5e-5)
+    # the same passage on the finite-element beam written in the tests (6 modes, solve_ivp,
+    # sampled every 0.25 ms): the documented number is the deck's, not only the code's
+    V = 315.0 / 3.6
+    t_end = (a9[0].positions[-1] + deck.length) / V + 2.0 / deck.frequencies[0]
+    _, _, acc = fe_moving_loads([15.0, 20.0, 15.0], 12000.0, 2.0e10, None, 0.02, a9[0].positions,
+                                a9[0].loads, V, 25.0, t_end, modes=6,
+                                t_eval=np.arange(0.0, t_end, 2.5e-4))
+    assert np.abs(acc).max() == pytest.approx(4.1132, rel=2e-3)
     # ... near the second resonance of mode 1 under a coach length of 26 m: V = n1 D / 2
     assert 3.6 * deck.frequencies[0] * 26.0 / 2 == pytest.approx(314.3, abs=0.05)
     assert np.isclose(3.6 * deck.frequencies[1] * 18.0 / 2, 356.2, atol=0.05)  # mode 2, HSLM-A1

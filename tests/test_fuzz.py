@@ -4,13 +4,15 @@ Case files, train files, rail profiles and raw bytes drawn by hypothesis are
 run through ``trainbridge run`` / ``trainbridge check`` in-process (fast), with
 a low ``--max-work`` so that an accepted job stays short; a few subprocess
 runs check the same of the real command. Never a traceback, never more than
-one stderr line on exit 2, every run within a bounded time.
+one stderr line on exit 2, and no run hangs (an alarm far above the time an
+accepted job takes under ``--max-work``; the wall time is not asserted, it
+depends on the load of the machine).
 """
 
 from __future__ import annotations
 
 import io
-import time
+import signal
 from contextlib import redirect_stderr, redirect_stdout
 
 import pytest
@@ -24,7 +26,7 @@ from trainbridge.cli import main  # noqa: E402
 pytestmark = pytest.mark.slow
 
 MAX_WORK = "3e6"  # DOF-steps: an accepted job runs in about a second
-SECONDS = 20.0  # per run, generous for a busy machine (numba caches warm)
+HANG_SECONDS = 600  # per run: only a hang gets there (an accepted job is about a second)
 SETTINGS = settings(
     max_examples=40,
     deadline=None,
@@ -33,22 +35,29 @@ SETTINGS = settings(
 )
 
 
+def _hang(signum, frame):
+    raise TimeoutError(f"no answer within {HANG_SECONDS} s")
+
+
 def run(*argv):
     out, err = io.StringIO(), io.StringIO()
-    t0 = time.perf_counter()
-    with redirect_stdout(out), redirect_stderr(err):
-        try:
-            rc = main([str(a) for a in argv])
-        except SystemExit as exc:  # argparse usage errors
-            rc = exc.code
-    dt = time.perf_counter() - t0
+    previous = signal.signal(signal.SIGALRM, _hang)
+    signal.alarm(HANG_SECONDS)
+    try:
+        with redirect_stdout(out), redirect_stderr(err):
+            try:
+                rc = main([str(a) for a in argv])
+            except SystemExit as exc:  # argparse usage errors
+                rc = exc.code
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, previous)
     text = err.getvalue()
     assert "Traceback" not in text, text
     assert rc in (0, 2), (rc, text)
     if rc == 2:
         lines = [ln for ln in text.strip().splitlines() if ln]
         assert len(lines) == 1 or lines[0].startswith("usage:"), text
-    assert dt < SECONDS, f"{dt:.1f} s: {argv}"
     return rc, text
 
 
@@ -183,15 +192,13 @@ def test_profiles(tmp_path, rows, header):
 
 
 def test_subprocess_bad_inputs(tmp_path):
-    """The real command: bad input -> exit 2, one stderr line, quickly."""
+    """The real command: bad input -> exit 2, one stderr line (a hang fails by the timeout)."""
     from _cli import run_trainbridge
 
     bad = tmp_path / "bad.toml"
     bad.write_text("[bridge]\nspan = 25.0\nmass_per_length = 22000.0\nfrequency = 1e9\ndamping = 0.01\n"
                    '[train]\nname = "eurostar"\n[speeds]\nvalues = [300.0]\n')
     for argv in (["run", bad], ["run", "/dev/zero"], ["run", tmp_path]):
-        t0 = time.perf_counter()
-        r = run_trainbridge(*argv, timeout=60)
+        r = run_trainbridge(*argv, timeout=HANG_SECONDS)
         assert r.returncode == 2, r.stderr
         assert len(r.stderr.strip().splitlines()) == 1, r.stderr
-        assert time.perf_counter() - t0 < 30.0

@@ -305,7 +305,17 @@ def test_cli_run_two_trains(tmp_path):
     assert r.returncode == 0, r.stderr
     row = json.loads(r.stdout)["results"][0]
     assert row["train"] == "hslm-a1 + hslm-a1 (opposite)"
-    assert row["max_twist"] >= 0.0 and row["max_displacement"] > 0.0
+    # the same trains at +e and -e crossing at midspan: torsion mode 1 stays at rest and mode 2
+    # carries twice one train's (see the antisymmetry test), so the largest twist over 3 m is
+    # 2 max|q2| s |sin(2 pi (x + 1.5)/L) - sin(2 pi (x - 1.5)/L)| at its largest, x = L/2:
+    # 2 max|q2| * 2 s sin(3 pi / L), with q2 of one train from the modal integration written here
+    tr = axle_train("hslm-a1")
+    V = 250 / 3.6
+    t = np.linspace(0.0, (tr.positions[-1] + L) / V + 2 / N0, 6001)
+    Q, _ = _dop853(t, [(tr.positions, tr.loads, V, 0.0, E, True)], 2, 2, 0.01)
+    ref = 2 * np.abs(Q[:, 3]).max() * 2 * 1.435 * math.sin(3 * math.pi / L)
+    assert row["max_twist"] == pytest.approx(ref, rel=2e-3)
+    assert row["max_displacement"] > 0.0
     p.write_text("\n".join(lines).replace('"opposite"', '"backwards"') + "\n")
     r = run_trainbridge("run", p)
     assert r.returncode == 2

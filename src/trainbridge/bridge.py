@@ -21,10 +21,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import InputError, check_finite, check_positive
+from .structures.protocol import StructureBase
 
 
 @dataclass(frozen=True)
-class Bridge:
+class Bridge(StructureBase):
     """A simply supported beam, given by its first frequency *or* its stiffness.
 
     Parameters
@@ -133,6 +134,11 @@ class Bridge:
     def sine_span(self) -> float | None:
         """``L`` when mode ``i`` is exactly ``sin(i pi x / L)`` on ``[0, L]`` (closed-form fast paths), else None."""
         return self.span
+
+    @property
+    def support_kinds(self) -> tuple:
+        """Both ends pinned."""
+        return ("pinned", "pinned")
 
     @property
     def mode_numbers(self) -> np.ndarray:

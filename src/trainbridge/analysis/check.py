@@ -299,7 +299,7 @@ def check(
         ignored = []
     if bridge is None:
         raise InputError("bridge", "no bridge given")
-    line, bridge = (bridge, bridge.bending) if hasattr(bridge, "twist_shapes") else (None, bridge)
+    line, bridge = (bridge, bridge.bending) if bridge.torsion else (None, bridge)
     if line_speed is None:
         raise InputError("check.line_speed_kmh", "missing")
     line_speed = check_positive("check.line_speed_kmh", line_speed)
@@ -348,7 +348,7 @@ def check(
 
     interaction, histories = _model_capabilities(model)
     histories = histories and bool(history)
-    if isinstance(bridge, _bridge_class()):
+    if bridge.shape_kind == "sine":
         n0, n3 = bridge.first_frequency, None  # n3 = 9 n0 for sine modes
         n_modes = max(bridge.modes, modes_required(n0))
         probe = bridge.replace(damping=0.0, modes=n_modes)
@@ -547,30 +547,16 @@ def check(
 
 
 # -- structure geometry --------------------------------------------------------------
-def _bridge_class():
-    from ..bridge import Bridge
-
-    return Bridge
-
-
 def structure_spans(structure) -> list[float]:
     """Span lengths [m] between consecutive supports, entry to exit."""
-    if isinstance(structure, _bridge_class()):
-        return [float(structure.span)]
-    sup = np.asarray(structure.support_positions, dtype=float)
-    return [float(x) for x in np.diff(sup)] if sup.size >= 2 else [float(structure.length)]
+    return [float(x) for x in structure.span_lengths]
 
 
 def is_simply_supported(structure) -> bool:
     """True for one span pinned at both ends (a Bridge, or a one-span pinned ContinuousBeam).
 
     A ``"modes"`` bridge is never taken as simply supported: its supports are not known."""
-    if isinstance(structure, _bridge_class()):
-        return True
-    if not hasattr(structure, "spans") or len(structure.spans) != 1:
-        return False
-    sup = getattr(structure, "supports", None)
-    return sup is None or all(k == "pinned" for k in sup)
+    return tuple(structure.support_kinds or ()) == ("pinned", "pinned")
 
 
 def reading_positions(structure, position: float, positions=None) -> list[float]:
@@ -592,8 +578,7 @@ def reading_positions(structure, position: float, positions=None) -> list[float]
 
 def span_index(structure, xs) -> list[int]:
     """Index of the span holding each position."""
-    sup = np.asarray(structure.support_positions, dtype=float) if not isinstance(structure, _bridge_class()) \
-        else np.array([0.0, structure.span])
+    sup = np.asarray(structure.support_positions, dtype=float)
     return [int(np.clip(np.searchsorted(sup, x, side="right") - 1, 0, len(sup) - 2)) for x in xs]
 
 
@@ -613,7 +598,7 @@ def enough_modes(structure):
         if cut is not None and f[-1] > cut:
             keep = max(3, int(np.searchsorted(f, cut, side="right")))
             return s if keep == s.modes else s.replace(modes=keep, damping=0.0)
-        if m >= MAX_CHECK_MODES or not hasattr(s, "spans"):
+        if m >= MAX_CHECK_MODES or s.max_modes is not None:
             if cut is not None and f[-1] >= cut:
                 return s
             raise InputError(
@@ -656,7 +641,7 @@ def envelope_rows(structure, trains, speeds, model, options, xs, progress=False)
     at every point, not only the largest over the points). On a deck with torsion the twist
     (a few hundred rows read at every sample, the expensive part) is read in one sweep only:
     with travelling loads one more sweep over all the points at once (the twist on the grid of
-    the finest of the points' sweeps), the sweeps per point on :class:`WithoutTwist`; with the
+    the finest of the points' sweeps), the sweeps per point on ``structure.without_twist()``; with the
     other models the sweep at the first point (a passage does not depend on where it is read).
     The rows equal those of one sweep per point with the twist in each (the envelope before):
     to 1e-12 (tested); on shapes other than sines the twist to the solver's forcing tolerance
@@ -670,7 +655,7 @@ def envelope_rows(structure, trains, speeds, model, options, xs, progress=False)
     separate = _twist_swept_apart(structure, model, xs)
     merged, twist = None, None
     for k, x in enumerate(xs):
-        s = WithoutTwist(structure) if twist_once and (separate or k > 0) else structure
+        s = structure.without_twist() if twist_once and (separate or k > 0) else structure
         rows = _sweep_rows(s, trains, speeds, model, _at(options, x, L), progress)
         if twist_once and not separate and k == 0:
             twist = [r["max_twist"] for r in rows]
@@ -734,25 +719,6 @@ def _with_twist(row: dict, twist: float) -> dict:
     row = dict(row, max_twist=float(twist))
     order = [k for k in ROW_FIELDS + OPTIONAL_FIELDS if k in row]
     return {**{k: row[k] for k in order}, **{k: v for k, v in row.items() if k not in order}}
-
-
-class WithoutTwist:
-    """A deck with torsion as the solvers see it, but without its twist rows.
-
-    The same modes, shapes and loads (every attribute of the structure protocol is the deck's
-    own); only ``twist_shapes`` is hidden, so a sweep reads the deflection and acceleration and
-    not the deck twist. Used for the sweeps of the envelope whose twist is read elsewhere."""
-
-    def __init__(self, structure):
-        self._structure = structure
-
-    def __getattr__(self, name):
-        if name in ("twist_shapes", "_structure"):
-            raise AttributeError(name)
-        return getattr(self._structure, name)
-
-    def __repr__(self) -> str:
-        return f"WithoutTwist({self._structure!r})"
 
 
 def lm71_deflections(structure, xs) -> list[float]:

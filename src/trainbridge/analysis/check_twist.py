@@ -36,8 +36,8 @@ CLAUSE = "EN 1990 A2.4.4.2.2(2)P: deck twist over 3 m of track, recommended limi
 
 
 def has_torsion(structure) -> bool:
-    """True for a deck with torsion modes (a DeckLine)."""
-    return hasattr(structure, "twist_shapes")
+    """True for a deck with torsion modes whose twist the sweeps read."""
+    return structure.torsion and structure.reads_twist
 
 
 def governing_passages(rows) -> list[tuple[str, float]]:

@@ -192,11 +192,11 @@ def _padded(train, shift: float, tail: float) -> _Padded:
 
 def _sine_groups(structure):
     """``[(indices, L, numbers, amplitudes)]`` of the sine groups, or None for other shapes."""
-    L = getattr(structure, "sine_span", None)
+    L = structure.sine_span
     if L is not None:
         m = int(structure.modes)
         return [(np.arange(m), float(L), np.arange(1, m + 1), np.ones(m))]
-    sm = getattr(structure, "sine_modes", None)
+    sm = structure.sine_modes
     if sm is None:
         return None
     L, n, a = sm
@@ -366,7 +366,7 @@ def output_matrix(structure, options) -> tuple[np.ndarray, list[float]]:
     fr = list(options.positions) if options.positions is not None else [float(options.position)]
     x = np.asarray(fr, float) * float(structure.length)
     y = options.output_eccentricity
-    if y is not None and hasattr(structure, "line_shapes"):
+    if y is not None and structure.torsion:
         from ..structures.torsion import check_eccentricity
 
         return np.asarray(structure.line_shapes(x, check_eccentricity(structure, y, "output.eccentricity")),

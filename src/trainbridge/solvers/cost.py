@@ -110,7 +110,7 @@ class Cost:
 # shared pieces
 # ---------------------------------------------------------------------------
 def _length(bridge) -> float:
-    return float(getattr(bridge, "length", None) or bridge.span)
+    return float(bridge.length)
 
 
 def _durations(bridge, train, speeds) -> np.ndarray:
@@ -152,7 +152,7 @@ def _output_rows(bridge, options) -> int:
     that can govern (:func:`~trainbridge.solvers.shapes.twist_rows`)."""
     pos = getattr(options, "positions", None)
     rows = len(pos) if pos else 1
-    if hasattr(bridge, "twist_shapes"):
+    if bridge.reads_twist:
         from .shapes import twist_rows
 
         rows += int(twist_rows(bridge).shape[0])

@@ -77,7 +77,7 @@ def require_simply_supported(structure) -> None:
     bridge factor ``A`` is the Duhamel integral of one sine pulse and the exit phase
     ``(-1)^j``); no exact generalization to other shapes is claimed here.
     """
-    L = getattr(structure, "sine_span", None)
+    L = structure.sine_span
     if L is None or not math.isclose(L, structure.length):
         raise InputError(
             "train.model",

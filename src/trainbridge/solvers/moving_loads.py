@@ -522,7 +522,7 @@ def _sine_modes(structure):
     if structure.sine_span is not None:
         M = int(structure.modes)
         return float(structure.sine_span), np.arange(1, M + 1, dtype=float), np.ones(M)
-    sm = getattr(structure, "sine_modes", None)
+    sm = structure.sine_modes
     if sm is None:
         return None
     L, nums, amps = sm

@@ -132,8 +132,8 @@ def tabulate(bridge) -> ShapeTable:
     if isinstance(cached, ShapeTable):
         return cached
     length = float(bridge.length)
-    sine = getattr(bridge, "sine_span", None)
-    sine_modes = getattr(bridge, "sine_modes", None) if sine is None else None
+    sine = bridge.sine_span
+    sine_modes = bridge.sine_modes if sine is None else None
     if sine is not None or sine_modes is not None:
         if sine is not None:
             numbers, amps = np.arange(1.0, bridge.modes + 1.0), np.ones(bridge.modes)
@@ -221,7 +221,7 @@ def output_matrix(bridge, options) -> np.ndarray:
     """
     x = output_positions(options) * float(bridge.length)
     y = getattr(options, "output_eccentricity", None)
-    if y is not None and hasattr(bridge, "line_shapes"):
+    if y is not None:
         c = bridge.line_shapes(x, float(y))
     else:
         c = bridge.shapes(x)

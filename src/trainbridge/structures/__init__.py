@@ -10,20 +10,28 @@ All three satisfy :class:`~trainbridge.structures.protocol.Structure`;
 :func:`bridge_from_table` builds one from the ``[bridge]`` table of a case.
 """
 
-from ..bridge import Bridge
-from .continuous import ContinuousBeam
-from .factory import BRIDGE_TYPES, bridge_from_table, bridge_params, make_bridge
-from .modal import ModalBridge, read_modes_csv
-from .protocol import Structure
+import importlib
 
-__all__ = [
-    "BRIDGE_TYPES",
-    "Bridge",
-    "ContinuousBeam",
-    "ModalBridge",
-    "Structure",
-    "bridge_from_table",
-    "bridge_params",
-    "make_bridge",
-    "read_modes_csv",
-]
+_LAZY = {
+    "BRIDGE_TYPES": ".factory",
+    "Bridge": "..bridge",
+    "ContinuousBeam": ".continuous",
+    "ModalBridge": ".modal",
+    "Structure": ".protocol",
+    "bridge_from_table": ".factory",
+    "bridge_params": ".factory",
+    "make_bridge": ".factory",
+    "read_modes_csv": ".modal",
+}
+"""Names of the package, imported when first used (the structures import the protocol's
+defaults from this package, and ``trainbridge.bridge`` is one of them)."""
+
+__all__ = sorted(_LAZY)
+
+
+def __getattr__(name):
+    if name not in _LAZY:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(_LAZY[name], __name__), name)
+    globals()[name] = value
+    return value

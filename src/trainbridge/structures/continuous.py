@@ -48,6 +48,7 @@ import numpy as np
 
 from ..errors import InputError, check_positive
 from ._checks import check_damping, check_modes, per_span
+from .protocol import StructureBase
 
 SUPPORT_KINDS = ("pinned", "fixed")
 _CLUSTER = 1e-8  # relative gap under which roots are treated as one multiple root
@@ -62,7 +63,7 @@ class _Modes:
 
 
 @dataclass(frozen=True)
-class ContinuousBeam:
+class ContinuousBeam(StructureBase):
     """A continuous beam of one or more spans with exact Euler-Bernoulli modes.
 
     Parameters
@@ -157,6 +158,11 @@ class ContinuousBeam:
     def sine_span(self) -> None:
         """Always ``None``: the shapes are not treated as sines (general solver paths)."""
         return None
+
+    @property
+    def support_kinds(self) -> tuple:
+        """The validated ``supports``, entry to exit."""
+        return tuple(self.supports)
 
     @property
     def omegas(self) -> np.ndarray:

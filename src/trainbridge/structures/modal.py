@@ -29,11 +29,12 @@ from ..errors import InputError
 from ..inputfiles import MAX_PROFILE_BYTES, read_text
 
 from ._checks import check_damping, check_modes
+from .protocol import StructureBase
 
 MIN_POINTS = 4
 
 
-class ModalBridge:
+class ModalBridge(StructureBase):
     """A bridge given by tabulated mode shapes, their frequencies and their modal masses.
 
     Immutable: build a changed copy with :meth:`replace`.
@@ -157,6 +158,11 @@ class ModalBridge:
         if unknown:
             raise TypeError(f"ModalBridge has no field {sorted(unknown)[0]!r}")
         return ModalBridge(**{**self._args, **changes})
+
+    @property
+    def max_modes(self) -> int:
+        """The shape columns of the table: :meth:`replace` gives at most that many modes."""
+        return int(np.shape(self._args["shapes"])[1])
 
     # -- structure protocol ----------------------------------------------------
     @property

@@ -18,11 +18,25 @@ Conventions
   equations read ``M_i (q_i'' + 2 zeta_i omega_i q_i' + omega_i^2 q_i) =
   sum_k phi_i(x_k) F_k`` and the deflection is ``w(x, t) = sum_i phi_i(x) q_i(t)``.
   Modes are ordered by ascending frequency.
+
+Every structure class of trainbridge derives from :class:`StructureBase`, which
+gives the members a structure without torsion has by default (no twist, shapes
+the same on every line across the deck, supports of unknown kind). Solvers and
+analyses read these members; they never probe a structure with ``hasattr`` or
+``isinstance``.
+
+Shape kinds (:attr:`Structure.shape_kind`):
+
+* ``"sine"``: mode ``i`` is exactly ``sin(i pi x / L)`` on ``[0, L]``
+  (:attr:`~Structure.sine_span` is ``L``): the closed-form fast paths;
+* ``"sines"``: mode ``k`` is ``a_k sin(n_k pi x / L)`` (:attr:`~Structure.sine_modes`),
+  e.g. the bending and torsion modes of a simply supported torsional deck;
+* ``"tabulated"``: any other shapes, tabulated by the solvers.
 """
 
 from __future__ import annotations
 
-from typing import Protocol, runtime_checkable
+from typing import ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -55,6 +69,21 @@ class Structure(Protocol):
     sine_span : float or None
         ``L`` when mode ``i`` is exactly ``sin(i pi x / L)``, ``i = 1..M``, on
         ``[0, L]`` (closed-form fast paths apply), else ``None``.
+    sine_modes : tuple or None
+        ``(L, numbers, amplitudes)`` when mode ``k`` is ``amplitudes[k] sin(numbers[k] pi x / L)``.
+    shape_kind : str
+        ``"sine"``, ``"sines"`` or ``"tabulated"`` (module docstring).
+    torsion : bool
+        The modes include torsion modes (a deck seen from one line across it).
+    reads_twist : bool
+        The solvers read the deck twist (``max_twist``) from :meth:`twist_shapes`.
+    span_lengths : ndarray
+        Lengths between consecutive supports [m].
+    support_kinds : tuple or None
+        Kind of each support from the entry (``"pinned"``, ``"fixed"`` or a spring
+        stiffness [N/m]), ``None`` when unknown (modes from a file).
+    max_modes : int or None
+        Most modes :meth:`replace` can give (``None``: as many as asked).
     """
 
     length: float
@@ -84,6 +113,24 @@ class Structure(Protocol):
     @property
     def sine_span(self) -> float | None: ...
 
+    @property
+    def sine_modes(self) -> tuple | None: ...
+
+    @property
+    def shape_kind(self) -> str: ...
+
+    torsion: bool
+    reads_twist: bool
+
+    @property
+    def span_lengths(self) -> np.ndarray: ...
+
+    @property
+    def support_kinds(self) -> tuple | None: ...
+
+    @property
+    def max_modes(self) -> int | None: ...
+
     def shapes(self, x) -> np.ndarray:
         """Mode shapes at ``x`` [m] (any shape): array ``x.shape + (M,)``, zero off the bridge."""
         ...
@@ -104,3 +151,72 @@ class Structure(Protocol):
         the bridge.
         """
         ...
+
+    def line_shapes(self, x, y: float) -> np.ndarray:
+        """Vertical displacement on the line ``y`` [m] across the deck per modal coordinate."""
+        ...
+
+    def twist_shapes(self, x) -> np.ndarray:
+        """Deck twist over 3 m of track per modal coordinate at ``x``: ``x.shape + (M,)``."""
+        ...
+
+    def without_twist(self) -> "Structure":
+        """The same structure with :attr:`reads_twist` False (same modes and loads)."""
+        ...
+
+    def replace(self, **changes) -> "Structure":
+        """A copy with constructor arguments changed (``modes``, ``damping``...), validated again."""
+        ...
+
+
+class StructureBase:
+    """The defaults of the protocol: a structure without torsion.
+
+    Subclasses provide the modal data and shapes (``length``, ``modes``, ``frequencies``,
+    ``omegas``, ``dampings``, ``modal_masses``, ``support_positions``, ``sine_span``,
+    ``shapes``, ``shape_slopes``, ``shape_curvatures``, ``influence_deflection``,
+    ``replace``) and override what differs.
+    """
+
+    torsion: ClassVar[bool] = False
+    reads_twist: ClassVar[bool] = False
+
+    @property
+    def sine_modes(self) -> tuple | None:
+        """``(L, 1..M, ones)`` for sine modes, else ``None``."""
+        L = self.sine_span
+        if L is None:
+            return None
+        m = int(self.modes)
+        return float(L), np.arange(1.0, m + 1.0), np.ones(m)
+
+    @property
+    def shape_kind(self) -> str:
+        if self.sine_span is not None:
+            return "sine"
+        return "sines" if self.sine_modes is not None else "tabulated"
+
+    @property
+    def span_lengths(self) -> np.ndarray:
+        sup = np.asarray(self.support_positions, dtype=float)
+        return np.diff(sup) if sup.size >= 2 else np.array([float(self.length)])
+
+    @property
+    def support_kinds(self) -> tuple | None:
+        return None
+
+    @property
+    def max_modes(self) -> int | None:
+        return None
+
+    def line_shapes(self, x, y: float) -> np.ndarray:
+        """Without torsion every line across the deck moves alike: :meth:`shapes`."""
+        return self.shapes(x)
+
+    def twist_shapes(self, x) -> np.ndarray:
+        """Without torsion the deck does not twist: zeros."""
+        return np.zeros(np.shape(x) + (int(self.modes),))
+
+    def without_twist(self):
+        return self
+

@@ -58,6 +58,7 @@ import numpy as np
 
 from ..errors import InputError, check_finite, check_positive
 from ._checks import check_damping, check_modes
+from .protocol import StructureBase
 
 GAUGE = 1.435
 """Track gauge s [m] (standard gauge), the lever arm of the twist."""
@@ -249,15 +250,36 @@ def check_eccentricity(structure, value, field: str) -> float:
 
 
 @dataclass(frozen=True, eq=False)
-class DeckLine:
+class DeckLine(StructureBase):
     """The structure protocol of a :class:`TorsionalDeck` seen from the line ``y = eccentricity``.
 
     Modes: the ``M`` bending modes, then the ``T`` torsion modes with shapes
-    ``eccentricity * theta_j``. See the module docstring.
+    ``eccentricity * theta_j``. See the module docstring. ``twist``: the solvers read
+    the deck twist (False: :meth:`without_twist`, the same modes and loads).
     """
 
     deck: TorsionalDeck
     eccentricity: float
+    twist: bool = True
+
+    torsion = True
+
+    @property
+    def reads_twist(self) -> bool:
+        return self.twist
+
+    def without_twist(self) -> "DeckLine":
+        """The same deck and line, the twist not read (the sweeps whose twist is read elsewhere)."""
+        return DeckLine(self.deck, self.eccentricity, twist=False)
+
+    @property
+    def support_kinds(self) -> tuple | None:
+        return self.bending.support_kinds
+
+    @property
+    def max_modes(self) -> int | None:
+        """Most bending modes :meth:`replace` can give."""
+        return self.bending.max_modes
 
     # -- protocol -------------------------------------------------------------
     @property
@@ -375,7 +397,8 @@ class DeckLine:
         """A copy with bending fields changed (e.g. ``damping``)."""
         import dataclasses
 
-        return DeckLine(dataclasses.replace(self.deck, bending=self.bending.replace(**changes)), self.eccentricity)
+        return DeckLine(dataclasses.replace(self.deck, bending=self.bending.replace(**changes)),
+                        self.eccentricity, self.twist)
 
 
 # -- the twist grid -------------------------------------------------------------------
@@ -410,7 +433,7 @@ def twist_matrix(structure) -> np.ndarray:
 
     A structure without torsion gives a ``(0, M)`` matrix (no twist).
     """
-    if not hasattr(structure, "twist_shapes"):
+    if not structure.reads_twist:
         return np.zeros((0, int(structure.modes)))
     return np.ascontiguousarray(structure.twist_shapes(deck_twist_grid(structure)), dtype=float)
 
