@@ -4,7 +4,7 @@ The whole type is this module plus one ``register_bridge_type(...)`` call
 (tests/test_registry.py): a table with the keys ``length`` [m], ``modal_mass``
 [kg] (of every mode, ``int m phi^2 dx``), ``frequencies`` [Hz] and ``damping``,
 and a structure satisfying :class:`trainbridge.structures.protocol.Structure`
-with the shapes ``sin(i pi x / L)``.
+(derived from its ``StructureBase``) with the shapes ``sin(i pi x / L)``.
 """
 
 import math
@@ -12,6 +12,7 @@ import math
 import numpy as np
 
 from trainbridge.fields import choice, number, numbers
+from trainbridge.structures.protocol import StructureBase
 from trainbridge.structures.tables import BridgeKeys, Damping
 
 
@@ -27,8 +28,9 @@ class SineModesTable(BridgeKeys):
     modes: int | None = None  # the factory passes it; the number of frequencies decides
 
 
-class SineModes:
-    """Modes ``sin(i pi x / L)`` with given frequencies and one modal mass."""
+class SineModes(StructureBase):
+    """Modes ``sin(i pi x / L)`` with given frequencies and one modal mass (no torsion: the
+    defaults of :class:`StructureBase` for the rest of the protocol)."""
 
     def __init__(self, length, modal_mass, frequencies, damping, modes=None):
         self.length = float(length)

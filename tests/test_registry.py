@@ -122,3 +122,30 @@ def test_version_is_the_distribution_version(capsys):
     assert e.value.code == 0
     project = tomllib.loads((Path(__file__).resolve().parents[1] / "pyproject.toml").read_text())
     assert capsys.readouterr().out.strip() == f"trainbridge {project['project']['version']}"
+
+
+def test_every_structure_satisfies_the_protocol():
+    from _trivial_bridge import SineModes
+
+    from trainbridge.structures import ContinuousBeam, Structure
+    from trainbridge.structures.torsion import TorsionalDeck
+
+    ss = Bridge(span=20.0, mass_per_length=1e4, frequency=5.0, damping=0.01, modes=2)
+    cb = ContinuousBeam(spans=(10.0, 12.0), mass_per_length=1e4, bending_stiffness=5e9,
+                        supports=("pinned", "fixed", "pinned"), damping=0.01, modes=2)
+    line = TorsionalDeck(ss, 1e10, 5e4, 2, half_width=3.0).on_line(1.5)
+    sm = SineModes(20.0, 1e5, [5.0, 20.0], 0.01)
+    for s, kind, kinds in ((ss, "sine", ("pinned", "pinned")), (cb, "tabulated", cb.supports),
+                           (line, "sines", ("pinned", "pinned")), (sm, "sine", None)):
+        assert isinstance(s, Structure)
+        assert s.shape_kind == kind and s.support_kinds == kinds
+        assert np.allclose(np.sum(s.span_lengths), s.length)
+    assert [s.torsion for s in (ss, cb, line, sm)] == [False, False, True, False]
+    # twist: read on the deck line, not on its view without twist (same modes), none elsewhere
+    x = np.linspace(0.0, 20.0, 9)
+    assert line.reads_twist and not line.without_twist().reads_twist
+    assert np.array_equal(line.without_twist().shapes(x), line.shapes(x))
+    assert line.without_twist().replace(damping=0.02).reads_twist is False
+    assert not np.any(ss.twist_shapes(x)) and np.any(line.twist_shapes(x))
+    # on a deck without torsion every line across it moves alike
+    assert np.array_equal(ss.line_shapes(x, 2.0), ss.shapes(x))

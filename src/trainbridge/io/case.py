@@ -340,9 +340,10 @@ def _second_train(t, base_dir: Path, model: str, params: dict):
         return None
     s = t.second
     if not get_model(model).superposable:
-        raise InputError("train.second", "two trains at once are computed with "
-                         f"{quoted(models_with('superposable'))}, not {model!r}: the interaction "
-                         "models are not linear in the train, so the two passages do not superpose")
+        models = " or ".join(f'model = "{m}"' for m in models_with("superposable"))
+        raise InputError("train.second", f"two trains at once are computed with travelling loads "
+                         f"({models}), not {model!r}: the interaction models are not linear in "
+                         "the train, so the two passages do not superpose")
     from ..trains.library import expand_names
     from ..trains.resolve import resolve_train
     from ..trains.second_train import SecondTrain
