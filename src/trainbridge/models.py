@@ -21,7 +21,12 @@ The solver functions follow one signature::
 
 with speeds in m/s and one row per speed (:mod:`trainbridge.rows`).
 
-Adding a model: one :class:`Model` entry in :data:`MODELS` plus its solver.
+What a model can compute besides a passage is said by its capabilities
+(``torsion``, ``reading_points``, ``superposable``): the case file, the web
+form and the analyses ask :func:`models_with` instead of listing names.
+
+Adding a model: its solver module plus one :class:`Model` entry in :data:`MODELS`
+(or one :func:`register` call from outside the package).
 
 This module is a leaf: it imports nothing from trainbridge but the errors.
 """
@@ -71,6 +76,13 @@ class Model:
         ``"module:function"`` of the cost estimator
         ``fn(bridge, train, speeds, options, history) -> Cost`` (time steps, DOFs,
         memory; :mod:`trainbridge.solvers.cost`), read before anything runs.
+    torsion : bool
+        Takes a deck with torsion modes (a train off the deck axis twists it).
+    reading_points : bool
+        Reads several points in one passage (``[output] positions``).
+    superposable : bool
+        The response is linear in the train: two trains at once are the sum of
+        their passages (``[train.second]``).
     """
 
     name: str
@@ -84,6 +96,9 @@ class Model:
     description: str
     sweep_kwargs: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
     cost: str | None = None
+    torsion: bool = False
+    reading_points: bool = False
+    superposable: bool = False
 
     def __post_init__(self):
         if self.train_kind not in TRAIN_KINDS:
@@ -140,7 +155,7 @@ _COUPLED = "trainbridge.solvers.coupled"
 _ERRI = "trainbridge.solvers.erri"
 _COST = "trainbridge.solvers.cost"
 
-MODELS = MappingProxyType(
+_REGISTRY = (
     {
         m.name: m
         for m in (
@@ -155,6 +170,9 @@ MODELS = MappingProxyType(
                 contact_laws=("permanent",),
                 description="travelling loads (TLM): constant axle loads, closed-form modal response",
                 cost=f"{_COST}:moving_loads",
+                torsion=True,
+                reading_points=True,
+                superposable=True,
             ),
             Model(
                 name="sim",
@@ -168,6 +186,8 @@ MODELS = MappingProxyType(
                 description="simplified interaction model (SIM): wheelset, primary suspension, "
                 "half-bogie per axle",
                 cost=f"{_COST}:coupled",
+                torsion=True,
+                reading_points=True,
             ),
             Model(
                 name="dim",
@@ -181,6 +201,8 @@ MODELS = MappingProxyType(
                 description="detailed interaction model (DIM): car bodies, bogies, wheelsets, "
                 "both suspensions",
                 cost=f"{_COST}:coupled",
+                torsion=True,
+                reading_points=True,
             ),
             Model(
                 name="der",
@@ -211,12 +233,36 @@ MODELS = MappingProxyType(
         )
     }
 )
-"""Model name -> :class:`Model`, in the order help texts list them."""
+
+MODELS = MappingProxyType(_REGISTRY)
+"""Model name -> :class:`Model`, in the order help texts list them (read-only; add with
+:func:`register`)."""
 
 _LOOKUP = {
     **{m.name: m for m in MODELS.values()},
     **{a: m for m in MODELS.values() for a in m.aliases},
 }
+
+
+def register(model: Model) -> Model:
+    """Add ``model`` to the registry (a new model: its solver module and this one call).
+
+    The case file, the sweeps and the web page's model list read the registry when
+    they run, so the model is usable at once. Names and aliases must be new.
+    """
+    taken = [n for n in (model.name, *model.aliases) if n in _LOOKUP]
+    if taken:
+        raise ValueError(f"model name {taken[0]!r} is already registered")
+    _REGISTRY[model.name] = model
+    _LOOKUP.update({n: model for n in (model.name, *model.aliases)})
+    return model
+
+
+def unregister(name: str) -> None:
+    """Remove a model added by :func:`register` (tests)."""
+    model = _REGISTRY.pop(name)
+    for n in (model.name, *model.aliases):
+        _LOOKUP.pop(n, None)
 
 
 def model_names() -> tuple:
@@ -247,6 +293,38 @@ def train_kind(model_or_kind, field: str = "train.model") -> str:
     if isinstance(model_or_kind, str) and model_or_kind in TRAIN_KINDS:
         return model_or_kind
     return get_model(model_or_kind, field).train_kind
+
+
+CAPABILITIES = ("torsion", "reading_points", "superposable")
+"""What a model may be asked besides a passage (:class:`Model` attributes)."""
+
+
+def models_with(capability: str) -> tuple:
+    """Names of the models that have ``capability`` (one of :data:`CAPABILITIES`)."""
+    if capability not in CAPABILITIES:
+        raise ValueError(f"unknown capability {capability!r}; known: {', '.join(CAPABILITIES)}")
+    return tuple(m.name for m in MODELS.values() if getattr(m, capability))
+
+
+def capabilities() -> dict:
+    """What each model offers, for choices in a user interface (the web page's model list).
+
+    ``{name: {"description", "aliases", "train_kind", "histories", "contact_forces",
+    "contact_laws", "torsion", "reading_points", "superposable"}}`` in registry order,
+    plain JSON values.
+    """
+    return {
+        m.name: {
+            "description": m.description,
+            "aliases": list(m.aliases),
+            "train_kind": m.train_kind,
+            "histories": m.histories,
+            "contact_forces": m.contact_forces,
+            "contact_laws": list(m.contact_laws),
+            **{c: getattr(m, c) for c in CAPABILITIES},
+        }
+        for m in MODELS.values()
+    }
 
 
 def models_of_kind(kind: str) -> tuple:

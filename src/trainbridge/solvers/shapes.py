@@ -132,8 +132,8 @@ def tabulate(bridge) -> ShapeTable:
     if isinstance(cached, ShapeTable):
         return cached
     length = float(bridge.length)
-    sine = getattr(bridge, "sine_span", None)
-    sine_modes = getattr(bridge, "sine_modes", None) if sine is None else None
+    sine = bridge.sine_span
+    sine_modes = bridge.sine_modes if sine is None else None
     if sine is not None or sine_modes is not None:
         if sine is not None:
             numbers, amps = np.arange(1.0, bridge.modes + 1.0), np.ones(bridge.modes)
@@ -206,11 +206,6 @@ def _double_knots(bridge, knots, phi, dphi, ddphi, kinks):
     return (np.ascontiguousarray(np.insert(knots, idx, kinks)), *out)
 
 
-def output_shapes(bridge, x_out: float) -> np.ndarray:
-    """``phi_i(x_out)``, shape (M,), from the structure itself (exact, not interpolated)."""
-    return np.ascontiguousarray(np.asarray(bridge.shapes(np.array([float(x_out)]))[0], dtype=float))
-
-
 def output_positions(options) -> np.ndarray:
     """Output points as fractions of the bridge length: ``options.positions`` or ``(position,)``."""
     pos = getattr(options, "positions", None)
@@ -226,7 +221,7 @@ def output_matrix(bridge, options) -> np.ndarray:
     """
     x = output_positions(options) * float(bridge.length)
     y = getattr(options, "output_eccentricity", None)
-    if y is not None and hasattr(bridge, "line_shapes"):
+    if y is not None:
         c = bridge.line_shapes(x, float(y))
     else:
         c = bridge.shapes(x)
