@@ -145,8 +145,7 @@ def test_shape_table_error_is_below_its_tolerance():
         assert table.sine_span == 0.0 and table.error <= shapes.SHAPE_TOLERANCE
         assert np.all(np.isin(deck.support_positions, table.knots))  # supports are knots
         x = np.linspace(0.0, deck.length, 10007)
-        val, _ = shapes.hermite(table.knots, table.phi, table.dphi, x)
-        slope, curv = shapes.hermite(table.knots, table.dphi, table.ddphi, x)
+        val, slope, curv = shapes.quintic_hermite(table.knots, table.phi, table.dphi, table.ddphi, x)
         for approx, exact in ((val, deck.shapes(x)), (slope, deck.shape_slopes(x)),
                               (curv, deck.shape_curvatures(x))):
             scale = np.abs(exact).max(axis=0)

@@ -8,21 +8,25 @@ cannot call Python methods, so a structure is handed to them as a :class:`ShapeT
   seen from a track line): ``phi_k = a_k sin(n_k pi x / L)``, evaluated by the Chebyshev recurrence
   inside the kernel (no table; ``knots`` then holds the numbers ``n_k`` and ``phi[0]`` the
   amplitudes ``a_k``: ``n_k = k``, ``a_k = 1`` for a simply supported span);
-* **general path**: values ``phi``, slopes ``phi'`` and curvatures ``phi''`` tabulated at knots
-  that are uniform inside each span between consecutive supports (supports are knots: the
-  third derivative of a continuous beam's modes jumps there). Between knots ``phi`` is the cubic
-  Hermite interpolant of (``phi``, ``phi'``) and ``phi'`` the cubic Hermite interpolant of
-  (``phi'``, ``phi''``), whose derivative gives ``phi''``. Errors: ``O(h^4)`` on ``phi`` and
-  ``phi'``, ``O(h^3)`` on ``phi''`` for a knot spacing ``h``.
+* **general path**: values ``phi``, slopes ``phi'`` and curvatures ``phi''`` tabulated at knots.
+  Between knots the shapes are the quintic Hermite interpolant of the three, and ``phi'``,
+  ``phi''`` its derivatives (one interpolant: the kinematics' slopes and curvatures are those of
+  the shapes the loads are applied to). Errors: ``O(h^6)`` on ``phi``, ``O(h^5)`` on ``phi'``,
+  ``O(h^4)`` on ``phi''`` for a knot spacing ``h``.
 
-The knot spacing is refined (halved) until, at the midpoint and quarter points of every
-interval, the interpolated ``phi``, ``phi'``, ``phi''`` differ from the structure's own functions
-by at most :data:`SHAPE_TOLERANCE` times each mode's largest ``|phi|``, ``|phi'|``, ``|phi''|``
-(the measured error is kept in :attr:`ShapeTable.error`). That is four orders of magnitude below
-the time integration's own error (about 1e-3 of the maxima at the default step).
+  A structure that is itself a piecewise quintic on knots of its own (a modes file,
+  :class:`~trainbridge.structures.modal.ModalBridge`) gives its table through
+  ``knot_table()``: the kernels then evaluate exactly the structure's shapes (error 0). Any other
+  structure is tabulated at knots uniform inside each span between consecutive supports
+  (supports are knots: the third derivative of a continuous beam's modes jumps there), the knot
+  spacing refined (halved) until, at the midpoint and quarter points of every interval, the
+  interpolated ``phi``, ``phi'``, ``phi''`` differ from the structure's own functions by at most
+  :data:`SHAPE_TOLERANCE` times each mode's largest ``|phi|``, ``|phi'|``, ``|phi''|`` (the
+  measured error is kept in :attr:`ShapeTable.error`). That is four orders of magnitude below the
+  time integration's own error (about 1e-3 of the maxima at the default step).
 
 Shapes with a kink at an interior support (torsion modes of a continuous deck, zero on the other
-spans) get a double knot there: the first holds the left-hand values, the second the right-hand
+spans) or a jump of curvature (a change of bending stiffness, a fixed support) get a double knot there: the first holds the left-hand values, the second the right-hand
 ones (the kernels' ``searchsorted(side="right")`` never picks the zero-length interval).
 
 Output functionals: :func:`output_matrix` gives the rows ``c_j`` of the linear functionals
@@ -90,29 +94,37 @@ def _knots(supports, per_span) -> np.ndarray:
     return np.ascontiguousarray(np.concatenate(parts + [supports[-1:]]))
 
 
-def hermite(knots, f, df, x):
-    """Cubic Hermite interpolant of values ``f`` and derivatives ``df`` (shape (n, M)) at ``x``.
+def quintic_hermite(knots, f, df, ddf, x):
+    """Quintic Hermite interpolant of values ``f``, slopes ``df``, curvatures ``ddf`` (each (n, M))
+    at ``x``.
 
-    Returns ``(value, derivative)``, each of shape ``x.shape + (M,)`` (numpy reference of the
-    kernels' evaluation).
+    Returns ``(value, slope, curvature)``, each of shape ``x.shape + (M,)`` (numpy twin of the
+    kernels' evaluation, :func:`trainbridge.solvers._shape_kernels.evaluate`). A double knot
+    (left-hand limits, then right-hand ones) is never chosen as an interval.
     """
     x = np.asarray(x, dtype=float)
     j = np.clip(np.searchsorted(knots, x, side="right") - 1, 0, knots.size - 2)
     h = (knots[j + 1] - knots[j])[..., None]
     t = ((x - knots[j])[..., None]) / h
-    f0, f1, d0, d1 = f[j], f[j + 1], df[j], df[j + 1]
-    val = ((1 + 2 * t) * (1 - t) ** 2 * f0 + t * (1 - t) ** 2 * h * d0 + t * t * (3 - 2 * t) * f1
-           + t * t * (t - 1) * h * d1)
-    der = ((6 * t * t - 6 * t) / h * f0 + (3 * t * t - 4 * t + 1) * d0 + (6 * t - 6 * t * t) / h * f1
-           + (3 * t * t - 2 * t) * d1)
-    return val, der
+    t2, t3 = t * t, t * t * t
+    f0, f1, d0, d1, c0, c1 = f[j], f[j + 1], df[j], df[j + 1], ddf[j], ddf[j + 1]
+    a0 = 1 - t3 * (10 - 15 * t + 6 * t2)
+    val = (a0 * f0 + (1 - a0) * f1 + h * (t - t3 * (6 - 8 * t + 3 * t2)) * d0
+           + h * t3 * (-4 + 7 * t - 3 * t2) * d1
+           + h * h * 0.5 * (t2 * (1 - 3 * t + 3 * t2 - t3) * c0 + t3 * (1 - 2 * t + t2) * c1))
+    der = (-30 * t2 * (1 - 2 * t + t2) / h * (f0 - f1) + (1 - t2 * (18 - 32 * t + 15 * t2)) * d0
+           + t2 * (-12 + 28 * t - 15 * t2) * d1
+           + h * 0.5 * (t * (2 - 9 * t + 12 * t2 - 5 * t3) * c0 + t2 * (3 - 8 * t + 5 * t2) * c1))
+    cur = (-60 * t * (1 - 3 * t + 2 * t2) / (h * h) * (f0 - f1)
+           + t * (-36 + 96 * t - 60 * t2) / h * d0 + t * (-24 + 84 * t - 60 * t2) / h * d1
+           + (1 - 9 * t + 18 * t2 - 10 * t3) * c0 + t * (3 - 12 * t + 10 * t2) * c1)
+    return val, der, cur
 
 
 def _table_error(bridge, knots, phi, dphi, ddphi) -> float:
     a, b = knots[:-1], knots[1:]
     x = np.concatenate([a + 0.25 * (b - a), a + 0.5 * (b - a), a + 0.75 * (b - a)])
-    v, _ = hermite(knots, phi, dphi, x)
-    s, c = hermite(knots, dphi, ddphi, x)
+    v, s, c = quintic_hermite(knots, phi, dphi, ddphi, x)
     err = 0.0
     for approx, exact, tab in ((v, bridge.shapes(x), phi), (s, bridge.shape_slopes(x), dphi),
                                (c, bridge.shape_curvatures(x), ddphi)):
@@ -125,8 +137,9 @@ def _table_error(bridge, knots, phi, dphi, ddphi) -> float:
 def tabulate(bridge) -> ShapeTable:
     """The :class:`ShapeTable` of ``bridge`` (cached on the object when it allows it).
 
-    Uses the sine fast path when ``bridge.sine_span`` is not None; otherwise refines a knot
-    table until the interpolation error is at most :data:`SHAPE_TOLERANCE`.
+    Uses the sine fast path when ``bridge.sine_span`` is not None; the structure's own
+    ``knot_table()`` when it has one (exact); otherwise refines a knot table until the
+    interpolation error is at most :data:`SHAPE_TOLERANCE`.
     """
     cached = getattr(bridge, "_shape_table", None)
     if isinstance(cached, ShapeTable):
@@ -144,6 +157,9 @@ def tabulate(bridge) -> ShapeTable:
         dummy = np.zeros((1, 1))
         table = ShapeTable(length, float(sine), np.ascontiguousarray(numbers, dtype=float),
                            np.ascontiguousarray(np.asarray(amps, dtype=float)[None, :]), dummy, dummy, 0.0)
+    elif hasattr(bridge, "knot_table"):
+        knots, phi, dphi, ddphi = (np.ascontiguousarray(a, dtype=float) for a in bridge.knot_table())
+        table = ShapeTable(length, 0.0, knots, phi, dphi, ddphi, 0.0)
     else:
         sup = support_positions(bridge)
         spans = np.diff(sup)
@@ -178,16 +194,23 @@ def tabulate(bridge) -> ShapeTable:
 
 
 def _kinked_supports(bridge, sup) -> np.ndarray:
-    """Interior supports where a shape's slope jumps (left and right limits differ)."""
+    """Interior supports where a shape's slope or curvature jumps (left and right limits differ).
+
+    The slope of torsion modes of a continuous deck; the curvature where the bending stiffness
+    changes or the support is fixed.
+    """
     inner = sup[1:-1]
     if inner.size == 0:
         return inner
     eps = 1e-9 * float(bridge.length)
-    left = np.asarray(bridge.shape_slopes(inner - eps), dtype=float)
-    right = np.asarray(bridge.shape_slopes(inner + eps), dtype=float)
-    scale = np.abs(np.asarray(bridge.shape_slopes(np.linspace(0.0, float(bridge.length), 257)))).max(axis=0)
-    jump = np.abs(left - right) > 1e-4 * np.where(scale > 0.0, scale, 1.0)
-    return inner[np.any(jump, axis=1)]
+    probe = np.linspace(0.0, float(bridge.length), 257)
+    jump = np.zeros(inner.size, dtype=bool)
+    for f in (bridge.shape_slopes, bridge.shape_curvatures):
+        left = np.asarray(f(inner - eps), dtype=float)
+        right = np.asarray(f(inner + eps), dtype=float)
+        scale = np.abs(np.asarray(f(probe))).max(axis=0)
+        jump |= np.any(np.abs(left - right) > 1e-4 * np.where(scale > 0.0, scale, 1.0), axis=1)
+    return inner[jump]
 
 
 def _double_knots(bridge, knots, phi, dphi, ddphi, kinks):

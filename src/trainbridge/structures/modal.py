@@ -10,11 +10,33 @@ Conventions
 * Shapes are vertical displacements at the rail, positive **downward**, in any
   scale; ``modal_masses[i]`` is the generalized mass ``int m phi_i^2 dx`` of
   column ``i`` *in that scale*.
-* Between the tabulated points each shape is a cubic spline ("not-a-knot" end
-  conditions, which assume nothing about the supports), so slopes and
-  curvatures exist; all three are zero off the bridge. The interpolation
-  error is ``O(h^4)`` in the shapes and ``O(h^2)`` in the curvatures for a
-  spacing ``h``: tabulate at least 20 points per half wave of the highest mode.
+* Between the tabulated points each shape is the quintic interpolating spline
+  of its values (scipy's ``make_interp_spline``, ``k = 5``, "not-a-knot" end
+  conditions, which assume nothing about the supports), fitted separately on
+  each span between supports, so that a kink at a support is kept. The
+  supports are the ends and every tabulated point where all the shapes kept
+  vanish. Slopes and curvatures are the derivatives of that same interpolant;
+  all three are zero off the bridge. This one interpolant is what every model
+  uses: it is handed to the time-stepping kernels exactly
+  (:meth:`ModalBridge.knot_table`, a piecewise quintic on the file's own knots).
+* Accuracy against the shapes the file was written from (a sine half wave
+  tabulated at ``p`` equally spaced points per half wave, 6 significant
+  digits; largest error over the span relative to the largest value):
+
+  ====  ========  ========  ==========================
+  p     shape     slope     curvature (interior)
+  ====  ========  ========  ==========================
+  4     3.0e-3    2.8e-2    1.7e-1 (3e-3)
+  6     2.3e-4    3.1e-3    2.8e-2 (2e-4)
+  8     3.3e-5    6.0e-4    7.2e-3 (6e-5)
+  10    7.1e-6    1.6e-4    2.5e-3 (3e-5)
+  20    9.0e-7    2.9e-5    6.2e-4 (9e-5)
+  ====  ========  ========  ==========================
+
+  The largest curvature errors sit in the first and last intervals of a span;
+  beyond about 16 points the 6 digits of the file, not the spacing, bound the
+  curvature. A file with fewer than :data:`MIN_POINTS_PER_HALF_WAVE` points in
+  a half wave of a mode kept is refused.
 """
 
 from __future__ import annotations
@@ -31,6 +53,13 @@ from ..inputfiles import MAX_PROFILE_BYTES, read_text
 from ._checks import check_damping, check_modes
 
 MIN_POINTS = 4
+"""Positions needed in a modes file, and between two supports."""
+
+MIN_POINTS_PER_HALF_WAVE = 4
+"""A mode kept with fewer tabulated intervals per half wave is refused (too coarse to interpolate)."""
+
+DELIMITERS = (",", ";", "\t")
+"""Column separators of a modes file (the first found in the header row is used)."""
 
 
 class ModalBridge:
@@ -107,10 +136,7 @@ class ModalBridge:
         set_("_args", dict(positions=x, shapes=phi, frequencies=f, modal_masses=mm,
                            damping=check_damping(damping, modes), modes=modes, name=str(name),
                            support_positions=support_positions))
-        from scipy.interpolate import CubicSpline
-
-        s = CubicSpline(x - x[0], phi[:, :modes], axis=0, bc_type="not-a-knot", extrapolate=False)
-        set_("_splines", (s, s.derivative(1), s.derivative(2)))
+        set_("_knot_table", _knot_table(x - x[0], phi[:, :modes], self.support_positions))
 
     def __setattr__(self, name, value):
         raise AttributeError(f"ModalBridge is immutable; use replace({name}=...)")
@@ -147,9 +173,17 @@ class ModalBridge:
 
     @classmethod
     def from_csv(cls, path, frequencies, modal_masses, damping=0.01, modes=None, name=None):
-        """Read the shapes from a modes file (see :func:`read_modes_csv`)."""
+        """Read the shapes from a modes file (see :func:`read_modes_csv`).
+
+        A table the interpolation refuses is named as the file (``bridge.file``).
+        """
         x, phi = read_modes_csv(path)
-        return cls(x, phi, frequencies, modal_masses, damping, modes, name or Path(path).name)
+        try:
+            return cls(x, phi, frequencies, modal_masses, damping, modes, name or Path(path).name)
+        except InputError as e:
+            if e.field in ("bridge.positions", "bridge.shapes"):
+                raise InputError("bridge.file", f"{Path(path).name}: {e.reason}") from None
+            raise
 
     def replace(self, **changes) -> "ModalBridge":
         """A copy with some constructor arguments changed (validated again)."""
@@ -221,6 +255,15 @@ class ModalBridge:
         """Curvatures of the spline shapes [1/m^2]: ``x.shape + (M,)``, zero off the bridge."""
         return self._evaluate(x, 2)
 
+    def knot_table(self) -> tuple:
+        """``(knots, phi, phi', phi'')`` at the file's positions from the entry, each (n, M).
+
+        The shapes between two knots are the quintic Hermite interpolant of these values
+        (:func:`trainbridge.solvers.shapes.quintic_hermite`): exactly the spline of each span.
+        An interior support is a double knot (left-hand limits, then right-hand ones).
+        """
+        return tuple(a.copy() for a in self._knot_table)
+
     def influence_deflection(self, x_read, x_load) -> np.ndarray:
         """Static deflection [m] at ``x_read`` under a unit load [N] at ``x_load`` (modal sum).
 
@@ -235,9 +278,56 @@ class ModalBridge:
         return np.einsum("...i,...i,i->...", self.shapes(xr), self.shapes(xl), k)
 
     def _evaluate(self, x, deriv: int) -> np.ndarray:
+        from ..solvers.shapes import quintic_hermite
+
         x = np.asarray(x, dtype=float)
-        out = self._splines[deriv](x)
-        return np.nan_to_num(out, nan=0.0)  # extrapolate=False: NaN off the bridge
+        knots = self._knot_table[0]
+        out = quintic_hermite(*self._knot_table, x)[deriv]
+        off = (x < 0.0) | (x > knots[-1])
+        return np.where(off[..., None], 0.0, out)
+
+
+def _knot_table(x, phi, supports) -> tuple:
+    """Values, slopes and curvatures of the quintic spline of each span at the positions ``x``.
+
+    ``supports`` [m] from the entry: those at tabulated positions split the table into spans
+    fitted separately (a double knot at each interior one).
+    """
+    from scipy.interpolate import make_interp_spline
+
+    tol = 1e-9 * x[-1]
+    cuts = [int(i) for i in np.flatnonzero(np.min(np.abs(x[:, None] - supports[None, :]), axis=1)
+                                          <= tol)]
+    cuts = sorted(set([0, x.size - 1] + cuts))
+    parts = []
+    for a, b in zip(cuts[:-1], cuts[1:]):
+        xs, ys = x[a:b + 1], phi[a:b + 1]
+        if xs.size < MIN_POINTS:
+            raise InputError(
+                "bridge.positions",
+                f"only {xs.size} positions between the supports at {x[a]:g} m and {x[b]:g} m from "
+                f"the entry (all shapes vanish at both): at least {MIN_POINTS} needed",
+            )
+        _check_resolution(xs, ys, x[a])
+        spline = make_interp_spline(xs, ys, k=5 if xs.size >= 6 else 3, axis=0)
+        parts.append((xs, ys, spline(xs, 1), spline(xs, 2)))
+    return tuple(np.ascontiguousarray(np.concatenate([p[k] for p in parts])) for k in range(4))
+
+
+def _check_resolution(xs, ys, start) -> None:
+    """Refuse a span where a mode has fewer than MIN_POINTS_PER_HALF_WAVE intervals per half wave."""
+    for i in range(ys.shape[1]):
+        col = ys[:, i]
+        big = col[np.abs(col) > 1e-3 * float(np.abs(col).max())]
+        half_waves = 1 + int(np.count_nonzero(np.diff(np.sign(big))))
+        per = (xs.size - 1) / half_waves
+        if per < MIN_POINTS_PER_HALF_WAVE and np.any(big):
+            raise InputError(
+                "bridge.shapes",
+                f"mode {i + 1} has {half_waves} half waves on the span from {start:g} m with "
+                f"{xs.size} positions ({per:.1f} intervals per half wave): tabulate at least "
+                f"{MIN_POINTS_PER_HALF_WAVE} per half wave (8 or more for a shape within 1e-4)",
+            )
 
 
 def _array(field_: str, values, ndim: int) -> np.ndarray:
@@ -257,11 +347,17 @@ def _array(field_: str, values, ndim: int) -> np.ndarray:
 
 
 def read_modes_csv(path, field_: str = "bridge.file") -> tuple[np.ndarray, np.ndarray]:
-    """Read a modes file: header ``position,mode_1,mode_2,...``, then one row per position.
+    """Read a modes file as finite-element programs export it.
 
-    Blank lines and lines starting with ``#`` are skipped. Positions [m] must
-    increase strictly; every value must be a finite number; every row must
-    have as many values as the header.
+    A header row of column names (any names: the first column is the position
+    along the track [m], every other column one mode shape), then one row per
+    position. Columns are separated by commas, semicolons or tabs (the first of
+    these found in the header row); with semicolons or tabs a decimal comma is
+    read as a decimal point (``0,5`` is 0.5). Blank lines and lines starting
+    with ``#`` are skipped; empty trailing cells (a separator at the end of
+    every line) are dropped. Positions must increase strictly (a chainage is
+    re-based by :class:`ModalBridge`); every value must be a finite number;
+    every row must have as many values as the header.
 
     Returns
     -------
@@ -272,20 +368,24 @@ def read_modes_csv(path, field_: str = "bridge.file") -> tuple[np.ndarray, np.nd
     """
     p = Path(path)
     text = read_text(p, field_, MAX_PROFILE_BYTES)  # bounded: a device or a pipe is refused
-    rows = [
-        (n, r) for n, r in enumerate(csv.reader(text.splitlines()), start=1)
-        if r and any(c.strip() for c in r) and not r[0].lstrip().startswith("#")
-    ]
-    if not rows:
+    lines = [(n, line) for n, line in enumerate(text.lstrip("\ufeff").splitlines(), start=1)
+             if line.strip() and not line.lstrip().startswith("#")]
+    if not lines:
         raise InputError(field_, f"{p.name}: empty modes file")
-    n0, header = rows[0]
-    header = [h.strip().lower() for h in header]
-    if not header[0].startswith("position") or len(header) < 2:
-        raise InputError(
-            field_,
-            f"{p.name} line {n0}: expected a header 'position,mode_1,...', "
-            f"got {','.join(header)!r}",
-        )
+    n0, head = lines[0]
+    sep = next((d for d in DELIMITERS if d in head), None)
+    if sep is None:
+        raise InputError(field_, f"{p.name} line {n0}: expected a header row of column names "
+                         f"separated by commas, semicolons or tabs, got {head.strip()[:60]!r}")
+    decimal_comma = sep != ","
+    rows = [(n, _cells(line, sep)) for n, line in lines]
+    header = rows[0][1]
+    if len(header) < 2:
+        raise InputError(field_, f"{p.name} line {n0}: the header names {len(header)} column: "
+                         "need the position and at least one mode")
+    if all(_number(c, decimal_comma) is not None for c in header):
+        raise InputError(field_, f"{p.name} line {n0}: expected a header row of column names "
+                         f"(position, then one per mode), got numbers {sep.join(header)[:60]!r}")
     width = len(header)
     data = []
     for n, r in rows[1:]:
@@ -295,14 +395,11 @@ def read_modes_csv(path, field_: str = "bridge.file") -> tuple[np.ndarray, np.nd
             )
         vals = []
         for c in r:
-            try:
-                v = float(c)
-            except ValueError:
-                raise InputError(
-                    field_, f"{p.name} line {n}: not a number: {c.strip()!r}"
-                ) from None
+            v = _number(c, decimal_comma)
+            if v is None:
+                raise InputError(field_, f"{p.name} line {n}: not a number: {c!r}")
             if not math.isfinite(v):
-                raise InputError(field_, f"{p.name} line {n}: not a finite number: {c.strip()!r}")
+                raise InputError(field_, f"{p.name} line {n}: not a finite number: {c!r}")
             vals.append(v)
         data.append(vals)
     if len(data) < MIN_POINTS:
@@ -320,3 +417,21 @@ def read_modes_csv(path, field_: str = "bridge.file") -> tuple[np.ndarray, np.nd
             f"({x[bad[0] + 1]!r} after {x[bad[0]]!r})",
         )
     return x, a[:, 1:]
+
+
+def _cells(line: str, sep: str) -> list:
+    """The stripped cells of a line (quotes removed), empty trailing cells dropped."""
+    cells = [c.strip().strip('"').strip("'").strip() for c in next(csv.reader([line], delimiter=sep))]
+    while cells and not cells[-1]:
+        cells.pop()
+    return cells
+
+
+def _number(cell: str, decimal_comma: bool):
+    """The number in ``cell``, or None (``1,5`` is 1.5 when ``decimal_comma``)."""
+    if decimal_comma and "," in cell and "." not in cell:
+        cell = cell.replace(",", ".")
+    try:
+        return float(cell)
+    except ValueError:
+        return None
