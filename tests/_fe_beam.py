@@ -2,7 +2,7 @@
 
 Cubic Hermite elements (DOFs ``w, dw/dx`` at each node, ``w`` positive
 downward), consistent mass, ``w = 0`` at every support and ``dw/dx = 0`` at a
-``"fixed"`` one; eigenpairs by ``scipy.linalg.eigh``. Shares nothing with
+``"fixed"`` one, a spring ``k`` [N/m] on ``w`` at a support given as a number; eigenpairs by ``scipy.linalg.eigh``. Shares nothing with
 ``trainbridge.structures``: it is the reference the exact modes and, later,
 the general-shape solvers are checked against.
 
@@ -27,8 +27,9 @@ class FEBeam:
         Span lengths [m].
     m, EI : float or sequence of float
         Mass per length [kg/m] and bending stiffness [N m^2], one or one per span.
-    supports : sequence of str, optional
-        ``"pinned"`` / ``"fixed"`` per support (default all pinned).
+    supports : sequence of str or float, optional
+        ``"pinned"`` / ``"fixed"`` / a vertical spring stiffness [N/m] per support
+        (default all pinned).
     elements_per_span : int
         Elements in every span.
     """
@@ -67,7 +68,10 @@ class FEBeam:
             d = slice(2 * e, 2 * e + 4)
             K[d, d] += ke
             Mm[d, d] += me
-        fixed_dofs = [2 * s for s in support_nodes]
+        springs = [(s, float(kind)) for s, kind in zip(support_nodes, supports) if not isinstance(kind, str)]
+        for s, k in springs:
+            K[2 * s, 2 * s] += k
+        fixed_dofs = [2 * s for s, kind in zip(support_nodes, supports) if isinstance(kind, str)]
         fixed_dofs += [2 * s + 1 for s, kind in zip(support_nodes, supports) if kind == "fixed"]
         self.free = np.setdiff1d(np.arange(ndof), fixed_dofs)
         self.K = K[np.ix_(self.free, self.free)]

@@ -536,6 +536,15 @@ def _second_train(t: dict | None, base_dir: Path, model: str, params: dict):
     return SecondTrain(train, ecc, direction, offset, speed)
 
 
+def _mean_mass(params: dict):
+    """Mass per length of the deck [kg/m]: the value, or the length-weighted mean of per-span ones."""
+    m = params.get("mass_per_length")
+    if isinstance(m, (list, tuple)):
+        spans = params.get("spans") or [1.0] * len(m)
+        return sum(float(a) * float(b) for a, b in zip(m, spans)) / sum(float(b) for b in spans)
+    return m
+
+
 def _plausible(params: dict, trains: list, model: str, kmh, data: dict) -> list:
     """Refuse values outside the ranges where the models hold; notes for the unusual ones."""
     from .. import plausibility as pl
@@ -547,7 +556,7 @@ def _plausible(params: dict, trains: list, model: str, kmh, data: dict) -> list:
     for t in trains:
         pl.check_train(t, notes, train_field)
         if get_model(model).constant_loads:
-            pl.check_mass_ratio(t, params.get("mass_per_length"), notes, train_field)
+            pl.check_mass_ratio(t, _mean_mass(params), notes, train_field)
     if kmh is not None:
         pl.check_speeds_kmh(kmh, notes, "speeds.values" if "values" in data.get("speeds", {}) else "speeds.stop")
     chk = data.get("check")

@@ -6,9 +6,14 @@ Conventions
   frequencies [Hz], circular frequencies [rad/s].
 * ``x`` runs along the track from the first support (entry, ``x = 0``) to the
   last (exit, ``x = length``); supports sit at the ends of every span.
-* Deflections ``w`` positive **downward**, slopes ``dw/dx``; every support holds
-  ``w = 0``; a ``"fixed"`` support also holds ``dw/dx = 0``, a ``"pinned"`` one
-  lets the beam rotate (zero moment at an end, continuous moment inside).
+* Deflections ``w`` positive **downward**, slopes ``dw/dx``. A ``"pinned"`` or
+  ``"fixed"`` support holds ``w = 0``; a ``"fixed"`` one also holds
+  ``dw/dx = 0``, a ``"pinned"`` one lets the beam rotate (zero moment at an
+  end, continuous moment inside). An **elastic support** (a positive number
+  ``k`` [N/m], rotation free) pushes back with ``-k w``: the shear force jumps
+  by ``k w`` there (``EI w'''(x+) - EI w'''(x-) = -k w``), ``w``, slope and
+  moment are continuous (at an end: zero moment, ``EI w''' = -k w`` at the
+  entry, ``+k w`` at the exit).
 * Modes ordered by ascending frequency; each shape normalised so that
   ``max |phi| = 1`` over the whole beam, positive at the first point (from the
   entry) where that maximum is reached. A single pinned span therefore gives
@@ -24,7 +29,9 @@ from each end, which stays well scaled for long spans and high modes.
 The frequencies are the roots of the support and continuity conditions, found
 by the Wittrick-Williams algorithm: the number of natural frequencies below
 ``omega`` is ``J0(omega) + s{K(omega)}``, with ``K`` the exact dynamic
-stiffness matrix of the free support rotations and ``J0`` the clamped-clamped
+stiffness matrix of the free support rotations and of the vertical
+displacements of the elastic supports (spring stiffness on the diagonal), and
+``J0`` the clamped-clamped
 frequencies of the spans below ``omega`` (Wittrick & Williams, "A general
 algorithm for computing natural frequencies of elastic structures", Q. J. Mech.
 Appl. Math. 24, 1971). Each frequency is bisected to rounding from that exact
@@ -33,8 +40,8 @@ decoupled by fixed interior supports). A shape is the null vector (SVD) of the
 ``4 N x 4 N`` condition matrix at its root; the shapes of a multiple root are
 made mass-orthogonal. Modal masses ``int m phi^2 dx`` come from Gauss-Legendre
 quadrature of the exact shapes with enough points per span to be exact to
-rounding. The static influence line is exact: slope-deflection (stiffness)
-equations for the support rotations plus the clamped-clamped point-load
+rounding. The static influence line is exact: stiffness equations for the
+support rotations and spring deflections plus the clamped-clamped point-load
 solution inside the loaded span, not a modal sum.
 """
 
@@ -42,6 +49,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -50,6 +58,7 @@ from ..errors import InputError, check_positive
 from ._checks import check_damping, check_modes, per_span
 
 SUPPORT_KINDS = ("pinned", "fixed")
+"""Rigid support kinds; a positive number is an elastic support of that vertical stiffness [N/m]."""
 _CLUSTER = 1e-8  # relative gap under which roots are treated as one multiple root
 
 
@@ -73,9 +82,10 @@ class ContinuousBeam:
         Mass per unit length ``m`` [kg/m]: one value or one per span.
     bending_stiffness : float or sequence of float
         Bending stiffness ``EI`` [N m^2]: one value or one per span.
-    supports : sequence of str, optional
-        ``len(spans) + 1`` support kinds, ``"pinned"`` or ``"fixed"``, entry to
-        exit (default all pinned).
+    supports : sequence of str or float, optional
+        ``len(spans) + 1`` supports, entry to exit: ``"pinned"``, ``"fixed"`` or
+        a positive number, the vertical stiffness [N/m] of an elastic support
+        (rotation free) (default all pinned).
     damping : float or sequence of float
         Damping ratio: one value for every mode, or one per mode.
     modes : int
@@ -116,14 +126,7 @@ class ContinuousBeam:
             raise InputError(
                 "bridge.supports", f"{len(sup)} supports given for {n} spans (need {n + 1})"
             )
-        kinds = []
-        for s in sup:
-            k = s.strip().lower() if isinstance(s, str) else s
-            if k not in SUPPORT_KINDS:
-                raise InputError(
-                    "bridge.supports", f"unknown support kind {s!r} (pinned or fixed)"
-                )
-            kinds.append(k)
+        kinds = [_support_kind(i, k) for i, k in enumerate(sup)]
         set_("supports", tuple(kinds))
         set_("modes", check_modes(self.modes))
         set_("damping", check_damping(self.damping, self.modes))
@@ -229,35 +232,26 @@ class ContinuousBeam:
         jr, sr, in_r = self._locate(xr)
         jl, sl, in_l = self._locate(xl)
         L, EI = self._L, self._EI
-        n_nodes = len(L) + 1
-        free = np.array([k == "pinned" for k in self.supports])
-        theta = np.zeros((n_nodes, xr.size))
-        if free.any():
-            K = np.zeros((n_nodes, n_nodes))
-            for j in range(len(L)):
-                k = EI[j] / L[j]
-                K[j, j] += 4 * k
-                K[j + 1, j + 1] += 4 * k
-                K[j, j + 1] += 2 * k
-                K[j + 1, j] += 2 * k
-            F = np.zeros((n_nodes, xr.size))
-            cols = np.arange(xr.size)
-            La = L[jl]
-            xi = sl / La
-            F[jl, cols] = La * xi * (1 - xi) ** 2  # consistent nodal moments of a unit load
-            F[jl + 1, cols] = -La * xi**2 * (1 - xi)
-            F[:, ~in_l] = 0.0
-            theta[free] = np.linalg.solve(K[np.ix_(free, free)], F[free])
+        u = np.zeros((2 * (len(L) + 1), xr.size))  # nodal (w, dw/dx) of the beam under each load
+        free = _free_dofs(self.supports)
         cols = np.arange(xr.size)
+        if free.size:
+            K = _static_stiffness(L, EI, self.supports)
+            F = np.zeros((u.shape[0], xr.size))
+            N = _hermite(sl / L[jl], L[jl])  # consistent nodal forces of a unit load
+            for r in range(4):
+                F[2 * jl + r, cols] = N[r]
+            F[:, ~in_l] = 0.0
+            u[free] = np.linalg.solve(K[np.ix_(free, free)], F[free])
         Lr = L[jr]
-        xi = sr / Lr
-        w = Lr * xi * (1 - xi) ** 2 * theta[jr, cols] - Lr * xi**2 * (1 - xi) * theta[jr + 1, cols]
+        N = _hermite(sr / Lr, Lr)
+        w = sum(N[r] * u[2 * jr + r, cols] for r in range(4))
         same = in_l & (jr == jl)
         a, b, s = sl, Lr - sl, sr
         left = s <= a
         g_left = b**2 * s**2 * (3 * a * Lr - (3 * a + b) * s)
-        u = Lr - s
-        g_right = a**2 * u**2 * (3 * b * Lr - (3 * b + a) * u)
+        e = Lr - s
+        g_right = a**2 * e**2 * (3 * b * Lr - (3 * b + a) * e)
         g = np.where(left, g_left, g_right) / (6.0 * EI[jr] * Lr**3)
         w = w + np.where(same, g, 0.0)
         return np.where(in_r & in_l, w, 0.0).reshape(shape)
@@ -295,6 +289,72 @@ class ContinuousBeam:
 
 
 # ---------------------------------------------------------------------------
+def _is_spring(kind) -> bool:
+    return not isinstance(kind, str)
+
+
+def _support_kind(i: int, kind):
+    """``"pinned"``, ``"fixed"`` or a spring stiffness [N/m] (float), or a one-line refusal."""
+    field_ = f"bridge.supports[{i}]"
+    if isinstance(kind, str):
+        k = kind.strip().lower()
+        if k not in SUPPORT_KINDS:
+            raise InputError(field_, f"unknown support kind {kind!r} (\"pinned\", \"fixed\" or a "
+                             "vertical stiffness in N/m)")
+        return k
+    if isinstance(kind, bool) or not isinstance(kind, numbers.Real):
+        raise InputError(field_, f"expected \"pinned\", \"fixed\" or a vertical stiffness in N/m, "
+                         f"got {kind!r}")
+    k = float(kind)
+    if not (math.isfinite(k) and k > 0.0):
+        raise InputError(field_, f"a support stiffness must be a positive finite number in N/m, got {kind!r}")
+    return k
+
+
+def _free_dofs(kinds) -> np.ndarray:
+    """Free nodal DOFs ``2 i`` (w, at a spring) and ``2 i + 1`` (dw/dx, unless fixed)."""
+    out = []
+    for i, k in enumerate(kinds):
+        if _is_spring(k):
+            out.append(2 * i)
+        if k != "fixed":
+            out.append(2 * i + 1)
+    return np.array(out, dtype=int)
+
+
+def _hermite(xi, L):
+    """Cubic Hermite shape functions ``(N_w0, N_t0, N_w1, N_t1)`` at ``xi = s / L``."""
+    return (1 - 3 * xi**2 + 2 * xi**3, L * xi * (1 - xi) ** 2, 3 * xi**2 - 2 * xi**3,
+            -L * xi**2 * (1 - xi))
+
+
+def _element(f, EI, L):
+    """The 4x4 stiffness of a span on DOFs ``(w0, t0, w1, t1)`` from its six coefficients.
+
+    ``f = (f1 .. f6)``: translational near / far, coupling near / far, rotational near / far
+    (static values 12, 12, 6, 6, 4, 2), each broadcast over a leading axis.
+    """
+    f1, f2, f3, f4, f5, f6 = f
+    a, b, c = EI / L**3, EI / L**2, EI / L
+    rows = [[a * f1, b * f3, -a * f2, b * f4],
+            [b * f3, c * f5, -b * f4, c * f6],
+            [-a * f2, -b * f4, a * f1, -b * f3],
+            [b * f4, c * f6, -b * f3, c * f5]]
+    return np.stack([np.stack(np.broadcast_arrays(*r), -1) for r in rows], -2)
+
+
+def _static_stiffness(L, EI, kinds) -> np.ndarray:
+    """Static stiffness on all nodal DOFs ``(w_i, dw/dx_i)``, springs on the diagonal."""
+    n = len(L) + 1
+    K = np.zeros((2 * n, 2 * n))
+    for j in range(len(L)):
+        K[2 * j:2 * j + 4, 2 * j:2 * j + 4] += _element((12.0, 12.0, 6.0, 6.0, 4.0, 2.0), EI[j], L[j])
+    for i, k in enumerate(kinds):
+        if _is_spring(k):
+            K[2 * i, 2 * i] += k
+    return K
+
+
 def _basis(beta, L, s, deriv: int) -> np.ndarray:
     """``[cos bs, sin bs, exp(-bs), exp(-b(L-s))]`` or its ``deriv``-th derivative, last axis."""
     bs = beta * s
@@ -312,22 +372,26 @@ def _sech(lam):
     return 2.0 * e / (1.0 + e * e)
 
 
-def _rotational_stiffness(lam, EI, L):
-    """Exact dynamic stiffness of a span with ``w = 0`` at both ends: near and far rotational terms.
+def _dynamic_coefficients(lam):
+    """The six exact dynamic stiffness coefficients of a span at ``lam = beta L`` (dimensionless).
 
-    ``lam = beta L``; the static limit is ``4 EI/L`` and ``2 EI/L``; below
-    ``lam = 0.05`` the two-term series ``4 - lam^4/105``, ``2 + lam^4/140`` is
+    ``(f1 .. f6)`` of :func:`_element`: with ``c, s = cos, sin(lam)``, ``C, S = cosh, sinh(lam)``
+    and ``D = 1 - c C``: ``f1 = lam^3 (c S + s C) / D``, ``f2 = lam^3 (s + S) / D``,
+    ``f3 = lam^2 s S / D``, ``f4 = lam^2 (C - c) / D``, ``f5 = lam (s C - c S) / D``,
+    ``f6 = lam (S - s) / D`` (written with ``tanh`` and ``sech`` so that nothing overflows).
+    Below ``lam = 0.05`` the two-term series ``K - lam^4 M`` of the consistent mass matrix is
     used (error below ``lam^8``).
     """
     sech, t, c, s = _sech(lam), np.tanh(lam), np.cos(lam), np.sin(lam)
-    den = c - sech
+    den = sech - c
     with np.errstate(divide="ignore", invalid="ignore"):
-        near = lam * (t * c - s) / den
-        far = lam * (s * sech - t) / den
+        f = [lam**3 * (c * t + s) / den, lam**3 * (s * sech + t) / den, lam**2 * s * t / den,
+             lam**2 * (1.0 - c * sech) / den, lam * (s - c * t) / den, lam * (t - s * sech) / den]
+    l4 = lam**4
+    series = [12.0 - 13.0 * l4 / 35.0, 12.0 + 9.0 * l4 / 70.0, 6.0 - 11.0 * l4 / 210.0,
+              6.0 + 13.0 * l4 / 420.0, 4.0 - l4 / 105.0, 2.0 + l4 / 140.0]
     small = lam < 0.05
-    near = np.where(small, 4.0 - lam**4 / 105.0, near)
-    far = np.where(small, 2.0 + lam**4 / 140.0, far)
-    return EI / L * near, EI / L * far
+    return tuple(np.where(small, sr, fv) for sr, fv in zip(series, f))
 
 
 def _clamped_count(lam) -> np.ndarray:
@@ -341,37 +405,38 @@ def _clamped_count(lam) -> np.ndarray:
     return np.sum(i - (1.0 - (-1.0) ** i * sgn) / 2.0, axis=-1).astype(int)
 
 
-def _count_below(omega, L, m, EI, free) -> np.ndarray:
+def _count_below(omega, L, m, EI, kinds) -> np.ndarray:
     """Wittrick-Williams count of natural frequencies below each ``omega`` [rad/s] (a 1-D array)."""
     omega = np.asarray(omega, dtype=float)
     lam = L * (m * omega[:, None] ** 2 / EI) ** 0.25  # (P, N)
     n = _clamped_count(lam)
-    if free.any():
-        kn, kf = _rotational_stiffness(lam, EI, L)
+    free = _free_dofs(kinds)
+    if free.size:
+        f = _dynamic_coefficients(lam)
         N = len(L)
-        K = np.zeros((len(omega), N + 1, N + 1))
-        idx = np.arange(N)
-        K[:, idx, idx] += kn
-        K[:, idx + 1, idx + 1] += kn
-        K[:, idx, idx + 1] = kf
-        K[:, idx + 1, idx] = kf
+        K = np.zeros((len(omega), 2 * N + 2, 2 * N + 2))
+        for j in range(N):
+            K[:, 2 * j:2 * j + 4, 2 * j:2 * j + 4] += _element([fi[:, j] for fi in f], EI[j], L[j])
+        for i, k in enumerate(kinds):
+            if _is_spring(k):
+                K[:, 2 * i, 2 * i] += k
         Kf = K[:, free][:, :, free]
         ok = np.all(np.isfinite(Kf), axis=(1, 2))
         if not ok.all():  # exactly on a clamped-span pole: step off it
-            n[~ok] = _count_below(omega[~ok] * (1 + 4e-16), L, m, EI, free)
+            n[~ok] = _count_below(omega[~ok] * (1 + 4e-16), L, m, EI, kinds)
             Kf = Kf[ok]
         n[ok] += np.sum(np.linalg.eigvalsh(Kf) < 0.0, axis=-1)
     return n
 
 
-def _bisect_roots(L, m, EI, free, M) -> np.ndarray:
+def _bisect_roots(L, m, EI, kinds, M) -> np.ndarray:
     """The lowest ``M`` circular frequencies, each bisected to rounding on the exact count.
 
     Root ``k`` is ``inf {omega : count(omega) >= k}``; all ``M`` brackets are
     halved together until they are a few ulps wide.
     """
     hi = 0.5 * float(np.min((math.pi / L) ** 2 * np.sqrt(EI / m)))
-    while _count_below([hi], L, m, EI, free)[0] < M:
+    while _count_below([hi], L, m, EI, kinds)[0] < M:
         hi *= 2.0
     k = np.arange(1, M + 1)
     a, b = np.zeros(M), np.full(M, hi)
@@ -379,7 +444,7 @@ def _bisect_roots(L, m, EI, free, M) -> np.ndarray:
         if np.all(b - a <= 4.0 * np.finfo(float).eps * b):
             break
         mid = 0.5 * (a + b)
-        above = _count_below(mid, L, m, EI, free) >= k
+        above = _count_below(mid, L, m, EI, kinds) >= k
         b = np.where(above, mid, b)
         a = np.where(above, a, mid)
     return 0.5 * (a + b)
@@ -398,38 +463,58 @@ def _condition_matrix(omega, L, m, EI, kinds) -> np.ndarray:
     sloL = np.stack([-S, C, -E, np.ones(N)], -1)
     cur0 = np.stack([-np.ones(N), np.zeros(N), np.ones(N), E], -1)  # curvature / beta^2
     curL = np.stack([-C, -S, E, np.ones(N)], -1)
+    thr0 = np.stack([np.zeros(N), -np.ones(N), -np.ones(N), E], -1)  # third derivative / beta^3
+    thrL = np.stack([S, -C, -E, np.ones(N)], -1)
+    shear = EI * beta**3  # EI w''' per unit of w''' / beta^3
     r = 0
 
     def put(span, vec, scale=1.0):
         A[r, 4 * span : 4 * span + 4] += scale * vec
 
-    for j in range(N):
-        put(j, val0[j])
+    for j in range(N):  # w = 0 at the rigid supports
+        for node, vec in ((j, val0[j]), (j + 1, valL[j])):
+            if not _is_spring(kinds[node]):
+                put(j, vec)
+                r += 1
+    for node, end, sign in ((0, 0, 1.0), (N, N - 1, -1.0)):
+        val, slo, cur, thr = (val0, slo0, cur0, thr0) if node == 0 else (valL, sloL, curL, thrL)
+        k = kinds[node]
+        if k == "fixed":  # zero slope
+            put(end, slo[end])
+        else:  # zero moment
+            put(end, cur[end])
         r += 1
-        put(j, valL[j])
-        r += 1
-    for node, end in ((0, 0), (N, N - 1)):
-        if kinds[node] == "pinned":  # zero moment
-            put(end, (cur0 if node == 0 else curL)[end])
-        else:  # zero slope
-            put(end, (slo0 if node == 0 else sloL)[end])
-        r += 1
+        if _is_spring(k):  # EI w''' = -k w at the entry, +k w at the exit
+            sc = max(shear[end], k)
+            put(end, thr[end], shear[end] / sc)
+            put(end, val[end], sign * k / sc)
+            r += 1
     for node in range(1, N):
         a, b = node - 1, node
-        if kinds[node] == "fixed":
+        k = kinds[node]
+        if k == "fixed":
             put(a, sloL[a])
             r += 1
             put(b, slo0[b])
             r += 1
-        else:
-            sb = max(beta[a], beta[b])
-            put(a, sloL[a], beta[a] / sb)
-            put(b, slo0[b], -beta[b] / sb)
+            continue
+        sb = max(beta[a], beta[b])
+        put(a, sloL[a], beta[a] / sb)
+        put(b, slo0[b], -beta[b] / sb)
+        r += 1
+        ma, mb = EI[a] * beta[a] ** 2, EI[b] * beta[b] ** 2
+        sm = max(ma, mb)
+        put(a, curL[a], ma / sm)
+        put(b, cur0[b], -mb / sm)
+        r += 1
+        if _is_spring(k):  # w continuous; EI w'''(right) - EI w'''(left) = -k w
+            put(a, valL[a])
+            put(b, val0[b], -1.0)
             r += 1
-            ma, mb = EI[a] * beta[a] ** 2, EI[b] * beta[b] ** 2
-            sm = max(ma, mb)
-            put(a, curL[a], ma / sm)
-            put(b, cur0[b], -mb / sm)
+            sc = max(shear[a], shear[b], k)
+            put(b, thr0[b], shear[b] / sc)
+            put(a, thrL[a], -shear[a] / sc)
+            put(b, val0[b], k / sc)
             r += 1
     return A
 
@@ -440,9 +525,8 @@ def _gauss(lam_max: float):
 
 
 def _solve_modes(L, m, EI, kinds, M) -> _Modes:
-    free = np.array([k == "pinned" for k in kinds])
     N = len(L)
-    omegas = _bisect_roots(L, m, EI, free, M)
+    omegas = _bisect_roots(L, m, EI, kinds, M)
     beta = (m[:, None] * omegas[None, :] ** 2 / EI[:, None]) ** 0.25  # (N, M)
     coef = np.zeros((N, M, 4))
     # Gauss-Legendre nodes on every span, enough for the highest mode
@@ -487,7 +571,8 @@ def _signed_peak(c, beta, L) -> float:
     """``max |phi|`` over the beam, signed as ``phi`` where it is first reached (from the entry).
 
     Every local maximum of ``|phi|`` on a fine sampling (at least 8 points per
-    half wave) is refined by a safeguarded Newton iteration on ``phi' = 0``.
+    half wave) is refined by a safeguarded Newton iteration on ``phi' = 0``; the ends of every
+    span are candidates too (the largest value of a beam on soft springs can sit at a free end).
     """
     xs, js = [], []
     for j in range(len(L)):
@@ -496,7 +581,8 @@ def _signed_peak(c, beta, L) -> float:
         a = np.abs(_basis(beta[j], L[j], s, 0) @ c[j])
         i = np.flatnonzero((a[1:-1] >= a[:-2]) & (a[1:-1] >= a[2:])) + 1
         xs.append(np.stack([s[i - 1], s[i], s[i + 1]], -1))
-        js.append(np.full(len(i), j))
+        xs.append(np.array([[0.0, 0.0, 0.0], [L[j], L[j], L[j]]]))  # fixed points of the iteration
+        js.append(np.full(len(i) + 2, j))
     br, j = np.concatenate(xs), np.concatenate(js)
     lo, t, hi = br[:, 0], br[:, 1].copy(), br[:, 2]
     b, Lj, cj = beta[j], L[j], c[j]

@@ -7,7 +7,7 @@ Types and keys (units as in the file)::
         (exactly one), damping, modes (default 1)
     type = "continuous"
         spans [m] (list), mass_per_length [kg/m] and bending_stiffness [N m2]
-        (one value or one per span), supports (list of "pinned" | "fixed",
+        (one value or one per span), supports (list of "pinned" | "fixed" | vertical stiffness [N/m],
         len(spans) + 1, default all pinned), damping, modes (default 1)
     type = "modes"
         file (CSV: position,mode_1,...; relative to the case file),
@@ -115,9 +115,12 @@ def bridge_params(table: dict, base_dir=None) -> dict:
         )
         if "supports" in table:
             s = table["supports"]
-            if not isinstance(s, list) or not all(isinstance(k, str) for k in s):
+            if not isinstance(s, list) or not all(
+                isinstance(k, (str, int, float)) and not isinstance(k, bool) for k in s
+            ):
                 raise InputError(
-                    "bridge.supports", f'expected a list like ["pinned", "fixed"], got {s!r}'
+                    "bridge.supports",
+                    f'expected a list like ["pinned", 1.2e9, "fixed"] (kinds or N/m), got {s!r}',
                 )
             p["supports"] = tuple(s)
         p["modes"] = _modes(table.get("modes"), 1)
