@@ -58,6 +58,9 @@ MIN_POINTS = 4
 MIN_POINTS_PER_HALF_WAVE = 4
 """A mode kept with fewer tabulated intervals per half wave is refused (too coarse to interpolate)."""
 
+LSQ_POINTS_PER_HALF_WAVE = 12
+"""Knot intervals per half wave of a least-squares fit (a span tabulated more than twice as finely)."""
+
 DELIMITERS = (",", ";", "\t")
 """Column separators of a modes file (the first found in the header row is used)."""
 
@@ -288,12 +291,16 @@ class ModalBridge:
 
 
 def _knot_table(x, phi, supports) -> tuple:
-    """Values, slopes and curvatures of the quintic spline of each span at the positions ``x``.
+    """Values, slopes and curvatures of the quintic spline of each span at its knots.
 
     ``supports`` [m] from the entry: those at tabulated positions split the table into spans
-    fitted separately (a double knot at each interior one).
+    fitted separately (a double knot at each interior one). A span tabulated more finely than
+    :data:`LSQ_POINTS_PER_HALF_WAVE` intervals per half wave of its most wavy mode (twice over)
+    is fitted by least squares on every few of its positions instead of interpolated: the
+    rounding of the file's digits, divided by the spacing squared, would otherwise dominate the
+    curvatures.
     """
-    from scipy.interpolate import make_interp_spline
+    from scipy.interpolate import make_interp_spline, make_lsq_spline
 
     tol = 1e-9 * x[-1]
     cuts = [int(i) for i in np.flatnonzero(np.min(np.abs(x[:, None] - supports[None, :]), axis=1)
@@ -308,14 +315,23 @@ def _knot_table(x, phi, supports) -> tuple:
                 f"only {xs.size} positions between the supports at {x[a]:g} m and {x[b]:g} m from "
                 f"the entry (all shapes vanish at both): at least {MIN_POINTS} needed",
             )
-        _check_resolution(xs, ys, x[a])
-        spline = make_interp_spline(xs, ys, k=5 if xs.size >= 6 else 3, axis=0)
-        parts.append((xs, ys, spline(xs, 1), spline(xs, 2)))
+        target = LSQ_POINTS_PER_HALF_WAVE * _check_resolution(xs, ys, x[a])
+        if xs.size - 1 > 2 * target:
+            idx = np.unique(np.round(np.linspace(0, xs.size - 1, target + 1)).astype(int))
+            knots = xs[idx]
+            t = np.concatenate([np.full(6, knots[0]), knots[1:-1], np.full(6, knots[-1])])
+            spline = make_lsq_spline(xs, ys, t, k=5, axis=0)
+        else:
+            knots = xs
+            spline = make_interp_spline(xs, ys, k=5 if xs.size >= 6 else 3, axis=0)
+        parts.append((knots, spline(knots), spline(knots, 1), spline(knots, 2)))
     return tuple(np.ascontiguousarray(np.concatenate([p[k] for p in parts])) for k in range(4))
 
 
-def _check_resolution(xs, ys, start) -> None:
-    """Refuse a span where a mode has fewer than MIN_POINTS_PER_HALF_WAVE intervals per half wave."""
+def _check_resolution(xs, ys, start) -> int:
+    """The most half waves of a mode on the span; refuse fewer than MIN_POINTS_PER_HALF_WAVE
+    intervals per half wave."""
+    most = 1
     for i in range(ys.shape[1]):
         col = ys[:, i]
         big = col[np.abs(col) > 1e-3 * float(np.abs(col).max())]
@@ -328,6 +344,8 @@ def _check_resolution(xs, ys, start) -> None:
                 f"{xs.size} positions ({per:.1f} intervals per half wave): tabulate at least "
                 f"{MIN_POINTS_PER_HALF_WAVE} per half wave (8 or more for a shape within 1e-4)",
             )
+        most = max(most, half_waves)
+    return most
 
 
 def _array(field_: str, values, ndim: int) -> np.ndarray:
