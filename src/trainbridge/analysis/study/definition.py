@@ -130,8 +130,8 @@ def study_from_dict(data: dict, base_dir: str = ".", *, max_work=None, max_memor
             raise InputError(f"cases[{i}]", "must be a table")
         cases.append({**fixed, **flatten(c)})
     if kind == "passage":
-        for c in cases:  # resolve relative train and profile files against the study file
-            for k in ("train.file", "track.profile"):
+        for c in cases:  # resolve relative mode, train and profile files against the study file
+            for k in ("bridge.file", "train.file", "track.profile"):
                 if isinstance(c.get(k), str) and not os.path.isabs(c[k]):
                     c[k] = str(Path(base_dir) / c[k])
     study = Study(str(head["name"]), kind, cases, definition=data, base_dir=str(base_dir))
