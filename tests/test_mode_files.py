@@ -197,3 +197,25 @@ def test_fe_mode_file_sim_against_exact_shapes(tmp_path):
     b = coupled.sweep_rows(exact, veh, [80.0], opts)[0]
     for key in ("max_displacement", "max_acceleration", "max_contact_force_ratio"):
         assert a[key] == pytest.approx(b[key], rel=5e-4), key
+
+
+def test_fe_export_example_and_its_documented_accuracy():
+    """examples/fe_modes_two_span.toml: the numbers docs/structures.md quotes from it."""
+    from pathlib import Path
+
+    from trainbridge.io.case import load_case
+    from trainbridge.trains.library import hslm_a
+
+    case = load_case(Path(__file__).resolve().parent.parent / "examples" / "fe_modes_two_span.toml")
+    mb = case.bridge
+    assert isinstance(mb, ModalBridge) and mb.modes == 4 and mb.length == pytest.approx(42.0)
+    assert len(case.trains) == 10 and mb.frequencies[-1] < 30.0
+    exact = ContinuousBeam([18.0, 24.0], [12000.0, 15000.0], 2.4e10, supports=["pinned", 2.0e9, "pinned"],
+                           damping=0.02, modes=4)
+    assert mb.frequencies == pytest.approx(exact.frequencies, rel=2.5e-6)
+    v = np.array([150.0, 220.0, 300.0]) / 3.6
+    for n in (1, 10):
+        d, a = ml.sweep_maxima(mb, hslm_a(n), v, position_m=9.0)
+        d0, a0 = ml.sweep_maxima(exact, hslm_a(n), v, position_m=9.0)
+        np.testing.assert_allclose(d, d0, rtol=2.0e-5)
+        np.testing.assert_allclose(a, a0, rtol=1.2e-4)

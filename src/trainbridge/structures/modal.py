@@ -10,33 +10,36 @@ Conventions
 * Shapes are vertical displacements at the rail, positive **downward**, in any
   scale; ``modal_masses[i]`` is the generalized mass ``int m phi_i^2 dx`` of
   column ``i`` *in that scale*.
-* Between the tabulated points each shape is the quintic interpolating spline
-  of its values (scipy's ``make_interp_spline``, ``k = 5``, "not-a-knot" end
-  conditions, which assume nothing about the supports), fitted separately on
-  each span between supports, so that a kink at a support is kept. The
-  supports are the ends and every tabulated point where all the shapes kept
-  vanish. Slopes and curvatures are the derivatives of that same interpolant;
-  all three are zero off the bridge. This one interpolant is what every model
-  uses: it is handed to the time-stepping kernels exactly
-  (:meth:`ModalBridge.knot_table`, a piecewise quintic on the file's own knots).
-* Accuracy against the shapes the file was written from (a sine half wave
-  tabulated at ``p`` equally spaced points per half wave, 6 significant
-  digits; largest error over the span relative to the largest value):
+* Between the tabulated points each shape is a quintic spline fitted
+  separately on each span between supports (so that a kink at a support is
+  kept): the interpolating spline of the values (scipy's
+  ``make_interp_spline``, ``k = 5``, "not-a-knot" ends, which assume nothing
+  about the supports), or, on a span tabulated more than twice
+  :data:`LSQ_POINTS_PER_HALF_WAVE` intervals per half wave of its most wavy
+  mode, the least-squares quintic on every few positions (the file's rounding
+  over ``h^2`` would otherwise dominate the curvatures). The supports are the
+  ends and every tabulated point where all the shapes kept vanish. Slopes and
+  curvatures are the derivatives of that same spline; all three are zero off
+  the bridge. This one spline is what every model uses: it is handed to the
+  time-stepping kernels exactly (:meth:`ModalBridge.knot_table`, a piecewise
+  quintic on its knots, which are file positions).
+* Accuracy against the shapes the file was written from (a sine half wave at
+  ``p`` equal intervals per half wave, 6 significant digits; largest error
+  over the span relative to the mode's largest value, slope, curvature; in
+  brackets the curvature away from the first and last interval):
 
   ====  ========  ========  ==========================
   p     shape     slope     curvature (interior)
   ====  ========  ========  ==========================
-  4     3.0e-3    2.8e-2    1.7e-1 (3e-3)
-  6     2.3e-4    3.1e-3    2.8e-2 (2e-4)
-  8     3.3e-5    6.0e-4    7.2e-3 (6e-5)
-  10    7.1e-6    1.6e-4    2.5e-3 (3e-5)
-  20    9.0e-7    2.9e-5    6.2e-4 (9e-5)
+  4     3.0e-3    2.8e-2    1.7e-1 (6e-3)
+  8     3.3e-5    6.0e-4    7.2e-3 (3e-4)
+  16    7.5e-7    3.4e-5    1.0e-3 (7e-4)
+  40    4.7e-7    5.4e-5    6.6e-3 (1e-3)
+  160   2.7e-7    5.9e-6    6.7e-4 (2e-4)
   ====  ========  ========  ==========================
 
-  The largest curvature errors sit in the first and last intervals of a span;
-  beyond about 16 points the 6 digits of the file, not the spacing, bound the
-  curvature. A file with fewer than :data:`MIN_POINTS_PER_HALF_WAVE` points in
-  a half wave of a mode kept is refused.
+  A mode kept with fewer than :data:`MIN_POINTS_PER_HALF_WAVE` intervals in a
+  half wave on a span is refused.
 """
 
 from __future__ import annotations
