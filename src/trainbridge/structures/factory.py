@@ -10,7 +10,8 @@ Types and keys (units as in the file)::
         (one value or one per span), supports (list of "pinned" | "fixed" | vertical stiffness [N/m],
         len(spans) + 1, default all pinned), damping, modes (default 1)
     type = "modes"
-        file (CSV: position,mode_1,...; relative to the case file),
+        file (an FE export: a header row, then position [m] and one column per mode, separated
+        by commas, semicolons or tabs; relative to the case file),
         frequencies [Hz] and modal_masses [kg] (one per shape column),
         damping, modes (default: every column)
 
