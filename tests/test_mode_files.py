@@ -185,11 +185,12 @@ def test_fe_mode_file_moving_loads_against_solve_ivp(tmp_path):
     assert a[0] == pytest.approx(np.abs(a_ref).max(), rel=1e-3)
 
 
-def test_fe_mode_file_sim_against_exact_shapes(tmp_path):
+@pytest.mark.parametrize("model", ["sim", "dim"])
+def test_fe_mode_file_sim_dim_against_exact_shapes(tmp_path, model):
     fe, om, mb = _fe_file(tmp_path, elements=48)
     exact = ContinuousBeam(SPANS, MASS, STIFF, supports=SUPPORTS, damping=0.02, modes=3)
     assert om == pytest.approx(exact.omegas, rel=1e-5)  # the FE model is the same beam
-    veh = eurostar_sim()
+    veh = eurostar_dim() if model == "dim" else eurostar_sim()
     x_out = 0.5 * SPANS[0] / fe.length
     opts = AnalysisOptions(kinematics="exact", position=x_out)
     # the two sets of shapes are scaled differently: compare physical maxima only
