@@ -144,3 +144,23 @@ def test_check_cli(form, tmp_path, capsys):
     d = json.loads(captured.out)
     assert np.isfinite(d["max_acceleration"]) and d["max_acceleration"] > 0.0
     assert d["modes"] >= 2
+
+
+@pytest.mark.parametrize("model, analysis", [
+    ("sim", 'kinematics = "exact"'),
+    ("dim", 'kinematics = "exact"'),
+    ("sim", 'contact = "unilateral"'),
+])
+def test_nodal_mode_file_in_the_interaction_models(tmp_path, capsys, model, analysis):
+    """The issue's refusal through the command line: the FE-style file runs in SIM and DIM (exact
+    kinematics, unilateral contact on a rough rail) and gives the simply supported span's answer."""
+    rows = {}
+    for form in ("simply-supported", "modes-file"):
+        _write_modes(tmp_path)
+        p = tmp_path / f"{form}-{model}.toml"
+        p.write_text(f'[bridge]\n{FORMS[form]}\n[train]\nname = "eurostar"\nmodel = "{model}"\n'
+                     f"[speeds]\nvalues = [300.0]\n[analysis]\n{analysis}\n"
+                     '[track]\nspectrum = "german-low"\nseed = 2\n')
+        rows[form] = _run_cli(p, capsys)[0]
+    for key in ("max_displacement", "max_acceleration", "min_contact_force_ratio"):
+        assert rows["modes-file"][key] == pytest.approx(rows["simply-supported"][key], rel=2e-4), key
