@@ -4,7 +4,8 @@ Tables and keys (units as in the file; speeds in km/h, converted once to m/s)::
 
     [bridge]    type = "simply-supported" (default): span [m], mass_per_length [kg/m],
                 frequency [Hz] | bending_stiffness [N m2] (exactly one);
-                type = "continuous": spans, mass_per_length, bending_stiffness, supports;
+                type = "continuous": spans, mass_per_length, bending_stiffness (one or one
+                per span), supports ("pinned" | "fixed" | vertical stiffness [N/m]);
                 type = "modes": file, frequencies, modal_masses
                 (see trainbridge.structures.factory); every type: damping (ratio; a
                 number or one per mode; may be omitted only for `trainbridge check`),
