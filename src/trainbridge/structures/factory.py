@@ -11,7 +11,8 @@ Types and keys (units as in the file)::
         vertical spring stiffness [N/m], len(spans) + 1, default all pinned),
         damping, modes (default 1)
     type = "modes"
-        file (CSV: position,mode_1,...; relative to the case file),
+        file (an FE export: a header row, then position [m] and one column per mode, separated
+        by commas, semicolons or tabs; relative to the case file),
         frequencies [Hz] and modal_masses [kg] (one per shape column),
         damping, modes (default: every column), moment_file (optional, modal
         bending moments in the same form as file)
