@@ -7,7 +7,10 @@ change of the library's API lands here and nowhere else:
   with relative file names resolved in the request's upload folder;
 * :func:`run` - the result of ``trainbridge run --json`` for a case (a dict);
 * :func:`history` - the time history of one train at one speed;
-* :func:`check` - the Eurocode check of a case (its JSON and the HTML report);
+* :func:`check` - the Eurocode check of a case (its JSON, the HTML report, what it used);
+* :func:`view` - the bridge of a case to draw: spans, supports, lines, reading points,
+  mode shapes with their frequencies;
+* :func:`case_schema` - the JSON Schema of the case file (the form is built from it);
 * :func:`train_library`, :data:`MODELS` - what the case builder offers.
 
 Units: SI inside; speeds in km/h at this boundary (as in case files and on the page).
@@ -21,6 +24,8 @@ import os
 import tempfile
 import threading
 from pathlib import Path
+
+import numpy as np
 
 from ..errors import InputError
 
@@ -82,14 +87,25 @@ def _train(case, name: str):
     raise InputError("train", f"no train {name!r} in the case ({', '.join(case.train_names)})")
 
 
-def history(case, train: str, speed_kmh: float) -> dict:
+def reading_points(case) -> list[float]:
+    """The reading points of a case, fractions of the bridge length (``[output]``)."""
+    opts = case.options
+    return [float(p) for p in (opts.positions if opts.positions is not None else (opts.position,))]
+
+
+def history(case, train: str, speed_kmh: float, position: float | None = None) -> dict:
     """Time history of ``train`` (a name of the case) crossing at ``speed_kmh`` [km/h].
 
+    ``position`` is the reading point, a fraction of the bridge length, one of the
+    case's (default: the first, as ``trainbridge run --history``).
+
     Returns ``time`` [s], ``displacement`` [m] and ``acceleration`` [m/s^2] at the
-    output point, and for SIM/DIM ``contact_force_ratios``: one list F_k/P_k per axle
+    reading point (``position`` as a fraction, ``position_m`` [m], ``length`` [m]),
+    and for SIM/DIM ``contact_force_ratios``: one list F_k/P_k per axle
     (axles numbered from 1 in list order), with ``axle_loads`` [N] and ``axle_positions``
     (d_k behind axle 1) [m]; axle k is on the deck while ``0 <= V t - d_k <= length``.
     """
+    import dataclasses
     import math
 
     from ..analysis.passage import passage
@@ -98,14 +114,26 @@ def history(case, train: str, speed_kmh: float) -> dict:
         raise InputError(
             "train.model", f"model {case.model!r} gives envelope estimates only, no time history"
         )
+    if case.second is not None:
+        raise InputError("train.second", "no time history with [train.second] "
+                         "(two trains give rows of maxima only, as `trainbridge run --history`)")
     if not (isinstance(speed_kmh, (int, float)) and math.isfinite(speed_kmh) and speed_kmh > 0):
         raise InputError("speed_kmh", f"must be a positive speed in km/h, got {speed_kmh!r}")
-    res = passage(case.bridge, _train(case, train), speed_kmh / 3.6, case.model, case.options)
+    options = case.options
+    if position is not None:
+        points = reading_points(case)
+        if not any(abs(position - p) <= 1e-12 for p in points):
+            raise InputError("position", f"not a reading point of the case ({', '.join(f'{p:g}' for p in points)}), "
+                             f"got {position!r}")
+        options = dataclasses.replace(options, positions=None, position=float(position))
+    res = passage(case.bridge, _train(case, train), speed_kmh / 3.6, case.model, options)
     out = {
         "train": res.train,
         "model": res.model,
         "speed_kmh": float(speed_kmh),
         "position": float(res.position),
+        "position_m": float(res.position_m),
+        "length": float(case.bridge.length),
         "time": res.time.tolist(),
         "displacement": res.displacement.tolist(),
         "acceleration": res.acceleration.tolist(),
@@ -121,15 +149,41 @@ def history(case, train: str, speed_kmh: float) -> dict:
 def check(case, speed_step_kmh: float = 1.0, maintenance: str = "careful", progress=None):
     """Eurocode dynamic check of ``case`` (loaded with ``command="check"``).
 
-    Returns ``(json_dict, report_html)``: the object ``trainbridge check --json``
-    prints and the self-contained HTML report of ``trainbridge check --report``.
+    Returns ``(json_dict, report_html, details)``: the object ``trainbridge check
+    --json`` prints, the self-contained HTML report of ``trainbridge check --report``
+    and :func:`check_details` (what the check used and where it governs).
     """
     from ..analysis.check import check as eurocode_check
 
     result = eurocode_check(
         case, maintenance=maintenance, speed_step_kmh=speed_step_kmh, progress=progress or False
     )
-    return result.to_dict(), report_html(result)
+    return result.to_dict(), report_html(result), check_details(case, result)
+
+
+def check_details(case, result) -> dict:
+    """What the page shows on top of a check: the damping used and its source, where it governs.
+
+    ``damping_given``: the case gave ``[bridge] damping`` (else EN 1991-2 Table 6.6 +
+    Delta zeta); ``governing_position_m`` [m] and ``governing_position`` (fraction of
+    ``length`` [m]) of the largest acceleration; the real trains and reading points
+    the check ran.
+    """
+    info = result.info or {}
+    length = float(info.get("length") or 0.0)
+    pos_m = info.get("governing_position")
+    return {
+        "damping": float(result.damping),
+        "damping_source": result.damping_source,
+        "damping_given": case.bridge_params.get("damping") is not None,
+        "length": length,
+        "governing_position_m": None if pos_m is None else float(pos_m),
+        "governing_position": None if pos_m is None or not length else float(pos_m) / length,
+        "positions_m": [float(x) for x in info.get("positions", [])],
+        "real_trains": list(info.get("real_trains") or []),
+        "model": info.get("model"),
+        "speed_range_kmh": info.get("speed_range_kmh"),
+    }
 
 
 def report_html(check_result) -> str:
@@ -156,19 +210,31 @@ def train_library() -> list[dict]:
     return library()
 
 
-def describe(case) -> dict:
-    """What a validated case will compute: model, trains, speeds [km/h], passages, a title."""
+def describe(case, command: str = "run") -> dict:
+    """What a validated case will compute: model, trains, speeds [km/h], passages, a title.
+
+    ``command="check"``: the title says what the Eurocode check of the case takes
+    (line speed, deck, track, damping, real trains, reading points); the check
+    chooses its own trains and speeds.
+    """
+    from ..analysis.sweep import case_notes
+    from ..structures.factory import make_bridge
+
     kmh = [] if case.speeds_kmh is None else [float(v) for v in case.speeds_kmh]
     names = list(case.train_names)
     trains = ", ".join(names[:3]) + (f" and {len(names) - 3} more" if len(names) > 3 else "")
-    length = getattr(case.bridge, "length", None) if case.bridge is not None else None
-    parts = [case.model, trains or "no train"]
-    if kmh:
-        parts.append(f"{min(kmh):g} km/h" if len(kmh) == 1 else f"{min(kmh):g}-{max(kmh):g} km/h")
-    if length:
-        parts.insert(0, f"L = {length:g} m")
-    from ..analysis.sweep import case_notes
-
+    length = float(make_bridge(case.bridge_params, damping=0.0).length)
+    if command == "check":
+        parts = [f"L = {length:g} m"] + _check_parts(case)
+    else:
+        parts = [f"L = {length:g} m", case.model, trains or "no train"]
+        if case.second is not None:
+            parts.append(f"second train {case.second.train.name}")
+        if kmh:
+            parts.append(f"{min(kmh):g} km/h" if len(kmh) == 1 else f"{min(kmh):g}-{max(kmh):g} km/h")
+    points = reading_points(case)
+    if len(points) > 1:
+        parts.append(f"{len(points)} reading points")
     return {
         "model": case.model,
         "notes": case_notes(case),
@@ -176,6 +242,110 @@ def describe(case) -> dict:
         "speeds_kmh": kmh,
         "passages": len(names) * len(kmh),
         "title": ", ".join(parts),
-        "history": case.model in HISTORY_MODELS,
+        "history": case.model in HISTORY_MODELS and case.second is None,
         "contact_forces": case.model in CONTACT_MODELS,
     }
+
+
+def _check_parts(case) -> list[str]:
+    c = case.check or {}
+    parts = []
+    if "line_speed_kmh" in c:
+        parts.append(f"line speed {c['line_speed_kmh']:g} km/h")
+    parts += [c[k] for k in ("deck", "track") if k in c]
+    d = case.bridge_params.get("damping")
+    if d is None:
+        parts.append("damping of EN 1991-2 Table 6.6 + Δζ")
+    else:
+        parts.append("damping " + (f"{d:g}" if isinstance(d, float) else ", ".join(f"{v:g}" for v in d)) + " (given)")
+    if c.get("trains"):
+        parts.append("real trains " + ", ".join(c["trains"]))
+    if c.get("positions"):
+        parts.append("read at " + ", ".join(f"{p:g}" for p in c["positions"]) + " L")
+    return parts
+
+
+VIEW_POINTS = 401
+"""Positions sampled along the deck for the drawn mode shapes."""
+
+
+def view(case) -> dict:
+    """The bridge of ``case`` as the page draws it (to scale, SI units).
+
+    ``length`` [m], ``spans`` [m], ``supports``: ``{"x" [m], "kind": "pinned" | "fixed" |
+    "spring" | "file", "stiffness" [N/m] or None}``, ``half_width`` [m] or None,
+    ``lines``: the train's track, the second train's and the reading line,
+    ``{"name", "eccentricity" [m]}`` from the deck axis, ``points``: the reading points
+    ``{"position" (fraction), "x" [m]}``; ``modes``: ``{"kind": "bending" | "torsion",
+    "number", "frequency" [Hz], "modal_mass" [kg or kg m^2]}`` with ``shapes`` sampled at
+    ``x`` (bending: phi as the structure returns it, downward positive; torsion: the
+    rotation theta [rad] of a unit modal coordinate); ``nodes``: for a modes file, the
+    tabulated positions and shapes as read.
+    """
+    from ..structures.factory import make_bridge
+
+    params = case.bridge_params
+    structure = make_bridge(params, damping=0.0)
+    deck = getattr(structure, "deck", None)  # a torsional deck: bending + torsion modes
+    bending = deck.bending if deck is not None else structure
+    length = float(structure.length)
+    at = [float(v) for v in structure.support_positions]
+    kinds = list(params.get("supports") or ())
+    if params["type"] == "modes":
+        kinds = ["file"] * len(at)
+    elif not kinds:
+        kinds = ["pinned"] * len(at)
+    supports = []
+    for x, k in zip(at, kinds):
+        spring = isinstance(k, (int, float)) and not isinstance(k, bool)
+        supports.append({"x": x, "kind": "spring" if spring else str(k), "stiffness": float(k) if spring else None})
+    lines = [{"name": "train", "eccentricity": float(case.eccentricity)}]
+    if case.second is not None:
+        lines.append({"name": "second train", "eccentricity": float(case.second.eccentricity)})
+    if case.options.output_eccentricity is not None:
+        lines.append({"name": "reading line", "eccentricity": float(case.options.output_eccentricity)})
+    x = _samples(length, at)
+    modes, shapes = [], []
+    phi = np.asarray(bending.shapes(x), dtype=float)
+    for i, f in enumerate(np.asarray(bending.frequencies, dtype=float)):
+        modes.append({"kind": "bending", "number": i + 1, "frequency": float(f),
+                      "modal_mass": float(np.asarray(bending.modal_masses)[i])})
+        shapes.append(phi[:, i].tolist())
+    if deck is not None:
+        theta = np.asarray(deck.rotations(x), dtype=float)
+        for j, f in enumerate(deck.torsion_frequencies):
+            modes.append({"kind": "torsion", "number": j + 1, "frequency": float(f),
+                          "modal_mass": float(deck.torsion_modal_masses[j])})
+            shapes.append(theta[:, j].tolist())
+    nodes = None
+    if params["type"] == "modes":
+        args = bending._args  # the table as read from the file
+        k = len(modes)
+        nodes = {"x": np.asarray(args["positions"], float).tolist(),
+                 "shapes": np.asarray(args["shapes"], float)[:, :k].T.tolist()}
+    return {
+        "type": params["type"],
+        "length": length,
+        "spans": np.diff(at).tolist() if len(at) > 1 else [length],
+        "supports": supports,
+        "half_width": params.get("half_width"),
+        "lines": lines,
+        "points": [{"position": p, "x": p * length} for p in reading_points(case)],
+        "modes": modes,
+        "x": x.tolist(),
+        "shapes": shapes,
+        "nodes": nodes,
+    }
+
+
+def _samples(length: float, supports) -> "np.ndarray":
+    """Evenly spaced positions over the deck, the supports among them."""
+    x = np.linspace(0.0, length, VIEW_POINTS)
+    return np.unique(np.concatenate([x, np.clip(np.asarray(supports, float), 0.0, length)]))
+
+
+def case_schema() -> dict:
+    """The JSON Schema of the case file, the one the command line's parser is built from."""
+    from ..io.schema import case_json_schema
+
+    return case_json_schema()

@@ -52,6 +52,7 @@ class Job:
     finished: float | None = None
     result: dict | None = None
     report_html: str | None = None
+    details: dict | None = None
     error: dict | None = None
     cancel_event: threading.Event = field(default_factory=threading.Event)
     finished_event: threading.Event = field(default_factory=threading.Event)
@@ -88,7 +89,7 @@ class JobRunner:
         self._lock = threading.Lock()
 
     def submit(self, kind: str, title: str, work, *, case_toml="", upload_id=None, store=True) -> Job:
-        """Queue ``work(progress) -> dict`` (or ``(dict, report_html)`` for a check); returns the job."""
+        """Queue ``work(progress) -> dict`` (or ``(dict, report_html, details)`` for a check); returns the job."""
         job = Job(id=secrets.token_hex(8), kind=kind, title=title, case_toml=case_toml,
                   upload_id=upload_id, store=store)
         with self._lock:
@@ -146,7 +147,7 @@ class JobRunner:
             self._finish(job, "failed")
             return
         if isinstance(out, tuple):
-            job.result, job.report_html = out
+            job.result, job.report_html, job.details = out
         else:
             job.result = out
         self._finish(job, "done")
@@ -161,7 +162,7 @@ class JobRunner:
                 "created": job.created, "finished": job.finished,
                 "elapsed": job.finished - job.started, "case_toml": job.case_toml,
                 "upload_id": job.upload_id, "result": job.result,
-                "report_html": job.report_html, "error": job.error,
+                "report_html": job.report_html, "details": job.details, "error": job.error,
             })
             self.forget(job)  # kept in the store from now on, not in memory
         job.finished_event.set()

@@ -8,6 +8,8 @@ API (the page uses nothing else; bodies and answers are JSON unless said):
 ``POST /api/run[?uploads=ID]``             case TOML body -> exactly ``trainbridge run --json``
 ``POST /api/validate[?uploads=ID&kind=]``  case TOML -> what it will compute, or the error
 ``POST /api/case/parse``                   case TOML -> its tables as JSON (fills the form)
+``GET /api/case/schema``                   the JSON Schema of the case file (builds the form)
+``POST /api/case/view[?uploads=ID]``       case TOML -> the bridge to draw and its mode shapes
 ``GET /api/trains``                        the train library and the models
 ``POST /api/uploads``                      a new upload folder ``{"id"}``
 ``PUT /api/uploads/ID/NAME``               raw body: one file of that folder
@@ -18,7 +20,7 @@ API (the page uses nothing else; bodies and answers are JSON unless said):
 ``POST /api/jobs/ID/cancel``               stop a job
 ``DELETE /api/jobs/ID``                    forget a stored run
 ``GET /api/jobs/ID/results.csv``           result rows; ``checks.csv``, ``report.html``
-``GET /api/jobs/ID/history[.csv]``         ``?train=NAME&speed_kmh=V``: one passage
+``GET /api/jobs/ID/history[.csv]``         ``?train=NAME&speed_kmh=V[&position=P]``: one passage
 =========================================  ==================================================
 
 Bad input -> 400 ``{"error": "<the CLI's line>", "field": "<the field>"}``; every other
@@ -211,7 +213,7 @@ async def validate(request: Request):
     text = await _case_text(request)
     command = _kind(request)
     case = await _in_thread(_load, request, text, request.query_params.get("uploads"), command)
-    return JSONResponse({"ok": True, **engine.describe(case)})
+    return JSONResponse({"ok": True, **engine.describe(case, command)})
 
 
 def _kind(request: Request) -> str:
@@ -224,6 +226,16 @@ def _kind(request: Request) -> str:
 async def parse_case(request: Request):
     text = await _case_text(request)
     return JSONResponse({"case": engine.parse_toml(text)})
+
+
+async def case_schema(request: Request):
+    return JSONResponse(await _in_thread(engine.case_schema))
+
+
+async def case_view(request: Request):
+    text = await _case_text(request)
+    case = await _in_thread(_load, request, text, request.query_params.get("uploads"), "check")
+    return JSONResponse(await _in_thread(engine.view, case))
 
 
 async def new_upload(request: Request):
@@ -265,7 +277,7 @@ async def submit_job(request: Request):
         if maintenance not in ("careful", "standard"):
             raise InputError("maintenance", f"must be careful or standard, got {maintenance!r}")
         work = lambda progress: engine.check(case, step, maintenance, progress)  # noqa: E731
-        title = "check, " + engine.describe(case)["title"].replace(", moving-loads, no train", "")
+        title = "check, " + engine.describe(case, "check")["title"]
     job = request.app.state.runner.submit(kind, title, work, case_toml=text, upload_id=upload_id)
     return JSONResponse(job.summary(), status_code=202)
 
@@ -287,7 +299,7 @@ def _find(request: Request) -> dict:
     if job is not None:
         out = job.summary()
         out.update(case_toml=job.case_toml, upload_id=job.upload_id, result=job.result,
-                   has_report=job.report_html is not None)
+                   details=job.details, has_report=job.report_html is not None)
         out["_report"] = job.report_html
         return out
     stored = request.app.state.store.get(job_id)
@@ -388,10 +400,16 @@ async def _history(request: Request) -> tuple[dict, dict]:
         speed = float(request.query_params.get("speed_kmh", ""))
     except ValueError:
         raise InputError("speed_kmh", "must be a speed in km/h") from None
+    position = request.query_params.get("position")
+    if position is not None:
+        try:
+            position = float(position)
+        except ValueError:
+            raise InputError("position", "must be a fraction of the bridge length") from None
     case = await _in_thread(_load, request, run["case_toml"], run.get("upload_id"), "run")
     runner: JobRunner = request.app.state.runner
     job = runner.submit("history", f"history {train} {speed:g} km/h",
-                        lambda progress: engine.history(case, train, speed), store=False)
+                        lambda progress: engine.history(case, train, speed, position), store=False)
     await _await_job(job)
     runner.forget(job)
     if job.status != "done":
@@ -486,6 +504,8 @@ def create_app(data_folder=None, workers: int | None = None, loopback_only: bool
         Route("/api/run", api_run, methods=["POST"]),
         Route("/api/validate", validate, methods=["POST"]),
         Route("/api/case/parse", parse_case, methods=["POST"]),
+        Route("/api/case/schema", case_schema),
+        Route("/api/case/view", case_view, methods=["POST"]),
         Route("/api/uploads", new_upload, methods=["POST"]),
         Route("/api/uploads/{upload_id}", list_upload),
         Route("/api/uploads/{upload_id}/{name}", put_upload, methods=["PUT"]),

@@ -5,11 +5,15 @@ else ``$XDG_DATA_HOME/trainbridge``, else ``~/.local/share/trainbridge``. It hol
 ``web.sqlite`` and ``uploads/<id>/`` (the files uploaded with each case, kept so a
 stored run can be reopened and its histories recomputed).
 
-Schema (``PRAGMA user_version = 1``)::
+Schema (``PRAGMA user_version = 2``)::
 
     runs(id PRIMARY KEY, kind "run" | "check", status "done" | "failed", title,
          created, finished, elapsed [s], case_toml, upload_id, result JSON,
-         report_html, error JSON)
+         report_html, error JSON, details JSON)
+
+``details`` (version 2) holds what a check used beside its ``check --json`` result
+(the damping's source, the governing reading point); a version-1 file gains the
+column when opened.
 """
 
 from __future__ import annotations
@@ -22,14 +26,15 @@ import threading
 import time
 from pathlib import Path
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
 DATA_DIR_ENV = "TRAINBRIDGE_DATA_DIR"
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS runs (
     id TEXT PRIMARY KEY, kind TEXT NOT NULL, status TEXT NOT NULL, title TEXT NOT NULL,
     created REAL NOT NULL, finished REAL NOT NULL, elapsed REAL NOT NULL,
-    case_toml TEXT NOT NULL, upload_id TEXT, result TEXT, report_html TEXT, error TEXT);
+    case_toml TEXT NOT NULL, upload_id TEXT, result TEXT, report_html TEXT, error TEXT,
+    details TEXT);
 """
 
 
@@ -53,6 +58,9 @@ class RunStore:
         with self._connect() as db:
             db.execute("PRAGMA journal_mode = WAL")
             db.executescript(_SCHEMA)
+            columns = [r[1] for r in db.execute("PRAGMA table_info(runs)")]
+            if "details" not in columns:  # a version-1 file
+                db.execute("ALTER TABLE runs ADD COLUMN details TEXT")
             db.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
 
     @contextlib.contextmanager
@@ -68,13 +76,13 @@ class RunStore:
     def save(self, run: dict) -> None:
         """Store a finished run (a dict with the columns of ``runs``; JSON fields as objects)."""
         row = dict(run)
-        for k in ("result", "error"):
+        for k in ("result", "error", "details"):
             row[k] = None if row.get(k) is None else json.dumps(row[k])
         row.setdefault("report_html", None)
         row.setdefault("upload_id", None)
         row.setdefault("finished", time.time())
         cols = ("id", "kind", "status", "title", "created", "finished", "elapsed",
-                "case_toml", "upload_id", "result", "report_html", "error")
+                "case_toml", "upload_id", "result", "report_html", "error", "details")
         with self._lock, self._connect() as db:
             db.execute(
                 f"INSERT OR REPLACE INTO runs ({', '.join(cols)}) VALUES ({', '.join('?' * len(cols))})",
@@ -98,7 +106,7 @@ class RunStore:
         if r is None:
             return None
         out = dict(r)
-        for k in ("result", "error"):
+        for k in ("result", "error", "details"):
             out[k] = None if out[k] is None else json.loads(out[k])
         return out
 
