@@ -23,11 +23,10 @@ const TABLE_TITLES = { bridge: "Bridge", train: "Trains", "train.second": "Secon
 function resolveRef(root, s) {
   let guard = 0;
   while (s && s.$ref && guard++ < 20) {
-    const path = s.$ref.replace(/^#\//, "").split("/");
     let t = root;
-    for (const p of path) t = t[p];
-    s = Object.assign({}, t, s.$ref ? {} : {});
-    if (s === t) break;
+    for (const p of s.$ref.replace(/^#\//, "").split("/")) t = t[p];
+    const { $ref, ...rest } = s;  // eslint-disable-line no-unused-vars
+    s = Object.assign({}, t, rest);
   }
   return s;
 }
@@ -64,7 +63,17 @@ function describeValue(root, s) {
   return out;
 }
 
-function text(s) { return (s && (s.description || s.title)) || ""; }
+// a key's description and unit: on the key, or on the alternative that is not null
+function annotation(root, s, name) {
+  s = resolveRef(root, s);
+  if (s[name] !== undefined) return s[name];
+  for (const a of s.anyOf || s.oneOf || []) {
+    const v = annotation(root, a, name);
+    if (v !== undefined) return v;
+  }
+  return undefined;
+}
+function text(s) { return (s && s.description) || ""; }
 
 // the variants of a table that is a union of objects told apart by one key ("type")
 function objectVariants(root, s) {
@@ -76,7 +85,7 @@ function objectVariants(root, s) {
     const d = o.properties[key] ? describeValue(root, o.properties[key]) : { choices: [] };
     const def = o.properties[key] && resolveRef(root, o.properties[key]).default;
     const names = d.choices.length ? d.choices : (def !== undefined ? [def] : []);
-    variants.push({ names, schema: o, isDefault: def !== undefined || !(o.required || []).includes(key) });
+    variants.push({ names, schema: o, isDefault: def !== undefined });
   }
   return { key, variants };
 }
@@ -86,8 +95,8 @@ function buildFields(schema) {
   const tables = [];
   const walk = (tableName, s, parentTitle) => {
     const union = objectVariants(schema, s);
-    const node = resolveRef(schema, s);
-    const table = { name: tableName, title: TABLE_TITLES[tableName] || `[${tableName}]`, description: text(node), union: null, fields: [], sub: [] };
+    const table = { name: tableName, title: TABLE_TITLES[tableName] || `[${tableName}]`,
+      description: union ? "" : (annotation(schema, s, "description") || "").replace(/``/g, ""), union: null, fields: [], sub: [] };
     tables.push(table);
     const props = new Map();  // key -> {schema, variants: [names] | null}
     if (union) {
@@ -113,9 +122,9 @@ function buildFields(schema) {
       }
       const node2 = resolveRef(schema, p.schema);
       const f = Object.assign(describeValue(schema, p.schema), {
-        path, table: tableName, key, description: text(node2), title: node2.title || key,
-        default: node2.default, variants: p.variants && p.key !== union?.key ? p.variants : null,
-        group: GROUPS[path] || null,
+        path, table: tableName, key, description: annotation(schema, p.schema, "description") || "",
+        unit: annotation(schema, p.schema, "unit") || "", choiceText: node2.descriptions || {},
+        default: node2.default, variants: p.variants, group: GROUPS[path] || null,
       });
       if (union && key === union.key) { f.isVariantKey = true; f.choices = table.union.names; f.variants = null; }
       table.fields.push(f);
@@ -198,8 +207,9 @@ function toToml(data, header) {
 function fieldId(path) { return "f-" + path.replace(/\./g, "-").replace(/_/g, "-"); }
 
 function fieldLabel(f) {
+  const u = f.unit ? ` [${escapeHtml(f.unit)}]` : "";
   const d = f.description ? ` <span class="desc">${escapeHtml(f.description)}</span>` : "";
-  return `<span class="key">${escapeHtml(f.key)}</span>${d}`;
+  return `<span class="key">${escapeHtml(f.key)}</span>${u}${d}`;
 }
 
 function fieldHtml(f) {
@@ -208,7 +218,8 @@ function fieldHtml(f) {
   let input;
   if (f.choices.length && !f.kinds.has("array") && !f.kinds.has("number")) {
     const opts = (f.isVariantKey ? [] : [["", "(not given)"]]).concat([...new Set(f.choices)].map((c) => [c, c]));
-    input = `<select ${data}>` + opts.map(([v, t]) => `<option value="${escapeHtml(v)}">${escapeHtml(t)}</option>`).join("") + "</select>";
+    input = `<select ${data}>` + opts.map(([v, t]) => `<option value="${escapeHtml(v)}"` +
+      (f.choiceText[v] ? ` title="${escapeHtml(f.choiceText[v])}"` : "") + `>${escapeHtml(f.choiceText[v] ? `${t}: ${f.choiceText[v]}` : t)}</option>`).join("") + "</select>";
   } else if (f.kinds.has("boolean") && f.kinds.size === 1) {
     input = `<select ${data}><option value="">(not given)</option><option>true</option><option>false</option></select>`;
   } else {
