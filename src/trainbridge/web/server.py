@@ -141,7 +141,8 @@ async def index(request: Request):
     return HTMLResponse(html.replace("{{version}}", engine.version()))
 
 
-_STATIC = {"app.js": "text/javascript", "app.css": "text/css"}
+_STATIC = {"app.js": "text/javascript", "form.js": "text/javascript", "view.js": "text/javascript",
+           "results.js": "text/javascript", "app.css": "text/css"}
 
 
 async def static(request: Request):
