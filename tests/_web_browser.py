@@ -64,16 +64,18 @@ def upload_case(page, text: str, name: str = "case.toml") -> None:
 
 
 def wait_status(page) -> str:
-    """The validation line once the page has one (after the last change)."""
-    page.wait_for_function("document.getElementById('case-status').textContent !== '' || "
-                           "document.getElementById('case-error').textContent !== ''", timeout=READY_MS)
+    """The validation line once the page has checked its last change."""
+    page.wait_for_function("document.getElementById('case-status').dataset.validated === String(state.seq)",
+                           timeout=READY_MS)
     return page.inner_text("#case-status")
 
 
-def run_and_wait(page, button: str = "#run", plot: str = "plot-acc") -> None:
-    """Click Run (or the check) and wait for its result to be drawn."""
-    page.evaluate(f"document.getElementById('{plot}') && delete document.getElementById('{plot}').data")
-    page.evaluate("document.getElementById('progress-text').textContent = ''")
+def run_and_wait(page, button: str = "#run") -> None:
+    """Click Run (or the check) and wait until its result is shown; a failed job fails the test."""
+    page.evaluate("delete document.getElementById('results').dataset.shown; state.job = null")
     page.click(button)
-    page.wait_for_function("document.getElementById('progress-text').textContent.startsWith('done')",
+    page.wait_for_function("(state.job && document.getElementById('results').dataset.shown === state.job) || "
+                           "/^(failed|cancelled)/.test(document.getElementById('progress-text').textContent)",
                            timeout=JOB_MS)
+    progress = page.inner_text("#progress-text")
+    assert progress.startswith("done"), (progress, page.inner_text("#builder"))

@@ -5,7 +5,7 @@
 
 const $ = (id) => document.getElementById(id);
 const state = { uploadId: null, job: null, events: null, current: null, library: [], timer: null,
-  rows: [], page: 0, view: null };
+  rows: [], page: 0, view: null, seq: 0 };
 
 // ---------------------------------------------------------------- talking to the server
 async function api(method, url, body, type) {
@@ -60,8 +60,16 @@ function showError(body) {
 // ---------------------------------------------------------------- validation as the user types
 function formChanged() {
   showVariants();
+  state.seq = (state.seq || 0) + 1;
   clearTimeout(state.timer);
-  state.timer = setTimeout(() => { validate(); refreshView(); }, 300);
+  state.timer = setTimeout(checkCase, 300);
+}
+
+// validate and draw the case; then the page's state is marked as checked (for scripts and tests)
+async function checkCase() {
+  const seq = state.seq;
+  try { await Promise.all([validate(), refreshView()]); }
+  finally { if (seq === state.seq) $("case-status").dataset.validated = String(seq); }
 }
 
 // a case runs, or (without damping, trains or speeds) only the Eurocode check takes it
@@ -166,6 +174,7 @@ async function openRun(id, refill = true) {
   $("run-results").hidden = run.kind !== "run";
   $("check-results").hidden = run.kind !== "check";
   if (run.kind === "run") showRun(run, view); else showCheck(run);
+  $("results").dataset.shown = run.id;
   $("results").scrollIntoView({ block: "start" });
 }
 
@@ -218,7 +227,7 @@ async function init() {
   for (const id of ["history-train", "history-speed", "history-position"]) $(id).addEventListener("change", updateHistoryLink);
   fillForm(DEFAULT_CASE);
   await refreshRuns();
-  await Promise.all([validate(), refreshView()]);
+  await checkCase();
   document.body.dataset.ready = "1";
 }
 
