@@ -17,7 +17,7 @@ from _web_browser import browser, open_page
 from _web_server import Server
 
 ROOT = Path(__file__).resolve().parents[1]
-TABLES = {"bridge", "train", "speeds", "output", "analysis", "track", "check"}
+TABLES = {"bridge", "train", "speeds", "output", "analysis", "track", "check", "fatigue"}
 
 
 def case_texts() -> list[tuple[str, str]]:
