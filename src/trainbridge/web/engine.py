@@ -280,7 +280,8 @@ def view(case) -> dict:
     "number", "frequency" [Hz], "modal_mass" [kg or kg m^2]}`` with ``shapes`` sampled at
     ``x`` (bending: phi as the structure returns it, downward positive; torsion: the
     rotation theta [rad] of a unit modal coordinate); ``nodes``: for a modes file, the
-    tabulated positions and shapes as read.
+    tabulated shapes as read, at their positions re-based to the entry (x = 0 at the
+    first row, as the structure takes them).
     """
     from ..structures.factory import make_bridge
 
@@ -321,7 +322,8 @@ def view(case) -> dict:
     if params["type"] == "modes":
         args = bending._args  # the table as read from the file
         k = len(modes)
-        nodes = {"x": np.asarray(args["positions"], float).tolist(),
+        xs = np.asarray(args["positions"], float)  # as in the file (a chainage maybe): re-based to x = 0
+        nodes = {"x": (xs - xs[0]).tolist(),
                  "shapes": np.asarray(args["shapes"], float)[:, :k].T.tolist()}
     return {
         "type": params["type"],

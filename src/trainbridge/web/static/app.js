@@ -38,7 +38,7 @@ function errorBox(field) {
   let f = field;
   while (f) {
     const box = document.querySelector(`#builder .err[data-err-for="${CSS.escape(f)}"]`);
-    if (box && (box.offsetParent !== null || f === "case")) return [box, f];
+    if (box && (box.parentElement.offsetParent !== null || f === "case")) return [box, f];  // an empty box is not displayed: its field is
     const cut = Math.max(f.lastIndexOf("."), f.lastIndexOf("["));
     f = cut > 0 ? f.slice(0, cut) : "";
   }

@@ -200,20 +200,41 @@ function showCheck(run) {
 }
 
 // ---------------------------------------------------------------- runs compared
+// what tells the compared runs apart: the keys of their cases that differ ("bridge.frequency = 4")
+function flatKeys(t, prefix, out) {
+  for (const [k, v] of Object.entries(t)) {
+    const path = prefix ? `${prefix}.${k}` : k;
+    if (v && typeof v === "object" && !Array.isArray(v)) flatKeys(v, path, out); else out[path] = JSON.stringify(v);
+  }
+  return out;
+}
+function differences(cases) {
+  const flat = cases.map((c) => flatKeys(c, "", {}));
+  const keys = [...new Set(flat.flatMap((f) => Object.keys(f)))];
+  const differ = keys.filter((k) => new Set(flat.map((f) => f[k])).size > 1);
+  return flat.map((f) => differ.slice(0, 4).map((k) => `${k} = ${f[k] === undefined ? "(not given)" : f[k].replace(/^"(.*)"$/, "$1")}`).join(", ")
+    + (differ.length > 4 ? ", ..." : ""));
+}
+
 async function showCompare(ids) {
   if (ids.length < 2) { $("compare-box").hidden = true; return; }
   const runs = await Promise.all(ids.map((id) => api("GET", `/api/jobs/${id}`)));
+  runs.sort((a, b) => a.created - b.created);  // oldest first, as they were run
+  const cases = await Promise.all(runs.map((r) => api("POST", "/api/case/parse", r.case_toml).then((d) => d.case)));
+  const diff = differences(cases);
   const colors = seriesColors(runs.length);
   const acc = [], disp = [];
   runs.forEach((r, i) => {
-    const label = `${r.title} (${r.id.slice(0, 6)})`;
+    const label = `${diff[i] || r.title} (${r.id.slice(0, 6)})`;
     const style = { color: colors[i] };
-    acc.push(Object.assign({ name: label, mode: "lines+markers", line: style, marker: style }, envelope(r.result.results, "max_acceleration", 1)));
-    disp.push(Object.assign({ name: label, mode: "lines+markers", line: style, marker: style }, envelope(r.result.results, "max_displacement", 1e3)));
+    const hover = { hovertext: r.title, hoverinfo: "x+y+text+name" };
+    acc.push(Object.assign({ name: label, mode: "lines+markers", line: style, marker: style }, hover, envelope(r.result.results, "max_acceleration", 1)));
+    disp.push(Object.assign({ name: label, mode: "lines+markers", line: style, marker: style }, hover, envelope(r.result.results, "max_displacement", 1e3)));
   });
   const layout = (title, y) => ({ title: { text: title }, xaxis: { title: { text: "speed [km/h]" } }, yaxis: { title: { text: y }, rangemode: "tozero" },
     margin: { t: 40, r: 10 }, legend: { orientation: "h", y: -0.25 } });
   $("compare-box").hidden = false;
-  Plotly.newPlot("plot-compare-acc", acc, layout("Envelopes of max deck acceleration, over the trains of each run", "max |a| [m/s²]"), { responsive: true });
+  $("compare-what").textContent = runs.map((r, i) => `${r.id.slice(0, 6)}: ${r.title}`).join(" · ");
+  Plotly.newPlot("plot-compare-acc", acc, layout("Envelopes of max deck acceleration over the trains of each run", "max |a| [m/s²]"), { responsive: true });
   Plotly.newPlot("plot-compare-disp", disp, layout("Envelopes of max displacement", "max |w| [mm]"), { responsive: true });
 }

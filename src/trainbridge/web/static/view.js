@@ -99,10 +99,9 @@ function drawModes(v) {
     name: modeLabel(m) + (m.kind === "torsion" ? " (θ [rad])" : ""), x: v.x, y: v.shapes[i], mode: "lines",
     line: { color: colors[i], dash: m.kind === "torsion" ? "dash" : "solid" },
   }));
-  if (v.nodes) {
-    v.nodes.shapes.forEach((col, i) => traces.push({ name: `${modeLabel(v.modes[i])}, rows of the file`, x: v.nodes.x, y: col,
-      mode: "markers", marker: { color: colors[i], size: 5 }, showlegend: i === 0 ? true : false, legendgroup: "file" }));
-    if (traces.length > v.modes.length) traces[v.modes.length].name = "rows of the modes file";
+  if (v.nodes) {  // the rows of the modes file as read: the curves must pass through them
+    v.nodes.shapes.forEach((col, i) => traces.push({ name: `file rows, ${modeLabel(v.modes[i])}`, x: v.nodes.x, y: col,
+      mode: "markers", marker: { color: colors[i], size: 5 }, legendgroup: "file" }));
   }
   traces.push({ name: "supports", x: v.supports.map((s) => s.x), y: v.supports.map(() => 0), mode: "markers",
     marker: { symbol: "triangle-up", size: 10, color: "black" } });
