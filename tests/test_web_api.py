@@ -112,7 +112,7 @@ def test_run_is_the_cli_json(server, tmp_path, toml, fresh):
 
 
 BAD = [
-    ("[bridge]\nspan = -1.0\n", "bridge.mass_per_length"),
+    ("[bridge]\nspan = 10.0\n", "bridge.mass_per_length"),
     (BRIDGE.replace("25.0", "-25.0") + TLM[len(BRIDGE):], "bridge.span"),
     (TLM.replace('"hslm-a4"', '"hslm-a11"'), "train.name"),
     (TLM.replace("[300.0, 350.0]", "[300.0, -5.0]"), "speeds.values"),
