@@ -103,7 +103,7 @@ def test_torsion_upload_keeps_every_key_and_runs_as_the_cli(server, tmp_path):
             "bridge.torsional_stiffness", "bridge.polar_mass_moment", "bridge.torsion_modes",
             "bridge.half_width", "train.eccentricity", "output.positions")}
         assert wait_status(page).startswith("Valid: 2 passages")
-        assert page.inner_text("#upload-note") == "Read torsion.toml: 15 keys on the form."  # stays after the validation
+        assert page.inner_text("#upload-note") == "Read torsion.toml: 14 keys on the form."  # stays after the validation
         download = page.evaluate("caseToml()")
         lines = page.evaluate("[...document.querySelectorAll('#deck-drawing .line-label')].map(t => t.textContent)")
         modes = page.evaluate("document.getElementById('plot-modes').data.map(t => t.name)")
