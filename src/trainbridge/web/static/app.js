@@ -38,6 +38,9 @@ function errorBox(field) {
   let f = field;
   while (f) {
     const box = document.querySelector(`#builder .err[data-err-for="${CSS.escape(f)}"]`);
+    for (let fs = box && box.closest("fieldset.fold.closed"); fs; fs = fs.parentElement.closest("fieldset.fold.closed")) {
+      fs.classList.remove("closed");  // the field a message names is shown
+    }
     if (box && (box.parentElement.offsetParent !== null || f === "case")) return [box, f];  // an empty box is not displayed: its field is
     const cut = Math.max(f.lastIndexOf("."), f.lastIndexOf("["));
     f = cut > 0 ? f.slice(0, cut) : "";

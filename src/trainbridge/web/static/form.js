@@ -16,6 +16,7 @@ const TRAIN_KEYS = new Set(["train.name", "train.second.name", "check.trains"]);
 const GROUPS = { "bridge.torsional_stiffness": "torsion", "bridge.polar_mass_moment": "torsion",
   "bridge.torsion_modes": "torsion", "bridge.half_width": "torsion" };
 const GROUP_TITLES = { torsion: "Torsion (the three keys together, or none) and deck width" };
+const OPEN_TABLES = new Set(["bridge", "train", "speeds", "output"]);  // the others open when clicked or given
 const TABLE_TITLES = { bridge: "Bridge", train: "Trains", "train.second": "Second train, on the other track (travelling loads)",
   speeds: "Speeds [km/h]", output: "Reading points", analysis: "Analysis", track: "Rails", check: "Eurocode check (EN 1991-2, EN 1990 A2)" };
 
@@ -246,12 +247,15 @@ function tableHtml(table, tables) {
     if (f.group) { if (!grouped.has(f.group)) grouped.set(f.group, []); grouped.get(f.group).push(f); }
     else plain.push(f);
   }
-  let html = `<fieldset data-table="${escapeHtml(table.name)}"><legend>${escapeHtml(table.title)}</legend>`;
+  const fold = !OPEN_TABLES.has(table.name);
+  let html = `<fieldset data-table="${escapeHtml(table.name)}"${fold ? ` class="fold closed" data-paths="${escapeHtml(table.name)}"` : ""}>` +
+    `<legend>${fold ? '<button type="button" class="fold-toggle" aria-label="show or hide">▸</button> ' : ""}${escapeHtml(table.title)}</legend>`;
   if (table.description) html += `<p class="desc">${escapeHtml(table.description)}</p>`;
   html += plain.map(fieldHtml).join("");
   for (const [g, fs] of grouped) {
     const vs = [...new Set(fs.flatMap((f) => f.variants || []))];
-    html += `<fieldset class="group variant" data-variants="${escapeHtml(vs.join(" "))}"><legend>${escapeHtml(GROUP_TITLES[g] || g)}</legend>` + fs.map(fieldHtml).join("") + "</fieldset>";
+    html += `<fieldset class="group variant fold closed" data-variants="${escapeHtml(vs.join(" "))}" data-paths="${escapeHtml(fs.map((f) => f.path).join(" "))}">` +
+      `<legend><button type="button" class="fold-toggle" aria-label="show or hide">▸</button> ${escapeHtml(GROUP_TITLES[g] || g)}</legend>` + fs.map(fieldHtml).join("") + "</fieldset>";
   }
   for (const sub of table.sub) html += tableHtml(tables.find((t) => t.name === sub), tables);
   html += `<span class="err" data-err-for="${escapeHtml(table.name)}"></span></fieldset>`;
@@ -287,6 +291,10 @@ function buildForm(schema) {
       up.value = "";
     });
   }
+  $("case-fields").addEventListener("click", (ev) => {
+    const legend = ev.target.closest("fieldset.fold > legend");
+    if (legend) legend.parentElement.classList.toggle("closed");
+  });
   showVariants();
 }
 
@@ -373,6 +381,9 @@ function fillForm(data) {
     f.el.value = shown;
   }
   showVariants();
+  for (const fs of document.querySelectorAll("#case-fields fieldset.fold")) {  // a table the case gives is open
+    fs.classList.toggle("closed", !fs.dataset.paths.split(" ").some((p) => getPath(data, p) !== undefined));
+  }
   const kept = JSON.parse(JSON.stringify(data));
   for (const f of FORM.fields) {
     const v = getPath(data, f.path);
