@@ -13,7 +13,6 @@ import tempfile
 from pathlib import Path
 
 import pytest
-
 from _web_browser import JOB_MS, browser, open_page, run_and_wait, wait_status
 from _web_server import Server
 

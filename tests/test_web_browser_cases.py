@@ -12,7 +12,6 @@ import tomllib
 from pathlib import Path
 
 import pytest
-
 from _web_browser import browser, open_page
 from _web_server import Server
 
@@ -24,7 +23,7 @@ def case_texts() -> list[tuple[str, str]]:
     """``(where, TOML)`` of every example case file and every case in a TOML block of the docs."""
     out = [(str(p.relative_to(ROOT)), p.read_text()) for p in sorted((ROOT / "examples").glob("*.toml"))]
     for md in sorted((ROOT / "docs").glob("*.md")) + [ROOT / "README.md"]:
-        for i, m in enumerate(re.finditer(r"```toml\n(.*?)```", md.read_text(), re.S)):
+        for i, m in enumerate(re.finditer(r"```toml\n(.*?)```", md.read_text(), re.DOTALL)):
             try:
                 tables = tomllib.loads(m.group(1))
             except tomllib.TOMLDecodeError:

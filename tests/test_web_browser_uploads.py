@@ -13,7 +13,6 @@ import json
 import tomllib
 
 import pytest
-
 from _cli import run_trainbridge
 from _web_browser import JOB_MS, browser, open_page, run_and_wait, upload_case, wait_status
 from _web_server import Server

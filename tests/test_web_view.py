@@ -12,7 +12,6 @@ import math
 import time
 
 import pytest
-
 from _web_server import Server
 
 TORSION = """[bridge]
