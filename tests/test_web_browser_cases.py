@@ -67,7 +67,14 @@ def test_keys_the_form_has_no_field_for_are_kept_and_said(server):
         page = open_page(b, server.url)
         out = page.evaluate(ROUND_TRIP, text)
         kept_toml = page.input_value("#kept-toml")
+        # the kept keys are TOML the user may edit: the case written follows the edit
+        page.fill("#kept-toml", '[bridge]\nfuture_key = "edited"\n')
+        page.dispatch_event("#kept-toml", "change")
+        page.wait_for_function("caseToml().includes('edited')", timeout=30_000)
+        edited = tomllib.loads(page.evaluate("caseToml()"))
+        assert not page.errors
     assert tomllib.loads(out["toml"]) == tomllib.loads(text)
     assert out["kept"] == 2
     assert "2 keys kept from the uploaded file" in out["note"]
     assert tomllib.loads(kept_toml) == {"bridge": {"future_key": "as it came"}, "extra": {"note": 3}}
+    assert edited["bridge"]["future_key"] == "edited" and "extra" not in edited and edited["bridge"]["span"] == 20.0

@@ -119,3 +119,11 @@ def test_history_at_a_chosen_reading_point_in_metres(server):
     assert max(abs(a) for a in h["acceleration"]) <= rows[0]["max_acceleration"] * (1 + 1e-9)
     status, body = server.json("GET", f"/api/jobs/{job['id']}/history?train=hslm-a1&speed_kmh=250&position=0.3")
     assert status == 400 and body["field"] == "position"
+
+
+def test_second_train_is_drawn_on_its_own_track(server):
+    text = TORSION.replace("[speeds]", '[train.second]\nname = "hslm-a1"\neccentricity = -2.2\n\n[speeds]')
+    text = text.replace("[output]\npositions = [0.25, 0.5]\neccentricity = -2.2", "[output]\npositions = [0.25, 0.5]")
+    status, v = server.post_case("/api/case/view", text)
+    assert status == 200, v
+    assert v["lines"] == [{"name": "train", "eccentricity": 2.2}, {"name": "second train", "eccentricity": -2.2}]
