@@ -29,11 +29,16 @@ def test_page_builds_runs_and_draws_a_case(server):
     with browser() as b:
         page = open_page(b, server.url)
         version = page.inner_text("header .sub")
+        # a new case gives no damping: the check would take the standard's, and says so
+        assert page.input_value("#f-bridge-damping") == ""
+        assert "EN 1991-2 Table 6.6 + Δζ (the case gives none)" in page.inner_text("#check-damping-note")
         # the deck of the paper's Fig. 2, HSLM-A7 and A9, three speeds
         page.fill("#f-bridge-span", "18.7")
         page.fill("#f-bridge-mass-per-length", "11500")
         page.fill("#f-bridge-frequency", "7")
         page.fill("#f-bridge-damping", "0.02")
+        wait_status(page)
+        assert "takes the damping of the case (0.02)" in page.inner_text("#check-damping-note")
         page.fill("#f-train-name", "hslm-a7")
         page.select_option("#f-train-name-add", "hslm-a9")
         page.fill("#f-speeds-start", "")

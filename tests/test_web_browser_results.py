@@ -202,11 +202,13 @@ def test_check_without_damping_uses_table_6_6_plus_delta_zeta_and_says_so(server
         upload_case(page, NO_DAMPING, "check.toml")
         status = wait_status(page)
         assert page.input_value("#f-bridge-damping") == ""  # nothing pre-filled
+        note = page.inner_text("#check-damping-note")
         page.fill("#check-step", "20")
         run_and_wait(page, "#check")
         damping = page.evaluate("state.current.result.damping")
         text = page.inner_text("#check-damping")
         assert not page.errors
     assert status.startswith("Valid for the Eurocode check")
+    assert note == "The check takes the damping of EN 1991-2 Table 6.6 + Δζ (the case gives none)."
     assert damping == pytest.approx((zeta + dzeta) / 100.0, rel=1e-12)
     assert text.startswith(f"damping used: {sig(damping, 4):g}, EN 1991-2 Table 6.6 + Δζ")

@@ -63,9 +63,21 @@ function showError(body) {
 // ---------------------------------------------------------------- validation as the user types
 function formChanged() {
   showVariants();
+  dampingNote();
   state.seq = (state.seq || 0) + 1;
   clearTimeout(state.timer);
   state.timer = setTimeout(checkCase, 300);
+}
+
+// which damping the Eurocode check will take, said next to its button
+function dampingNote() {
+  const f = FORM.byPath.get("bridge.damping");
+  const given = f && fieldShown(f) ? f.el.value.trim() : "";
+  const kept = getPath(FORM.kept, "bridge.damping");
+  const v = given || (kept === undefined ? "" : JSON.stringify(kept));
+  $("check-damping-note").textContent = v
+    ? `The check takes the damping of the case (${v}); leave bridge.damping empty for EN 1991-2 Table 6.6 + Δζ.`
+    : "The check takes the damping of EN 1991-2 Table 6.6 + Δζ (the case gives none).";
 }
 
 // validate and draw the case; then the page's state is marked as checked (for scripts and tests)
@@ -229,14 +241,16 @@ async function init() {
   $("history-show").addEventListener("click", showHistory);
   for (const id of ["history-train", "history-speed", "history-position"]) $(id).addEventListener("change", updateHistoryLink);
   fillForm(DEFAULT_CASE);
+  dampingNote();
   await refreshRuns();
   await checkCase();
   document.body.dataset.ready = "1";
 }
 
-// the case a new page starts from (a simply supported deck under HSLM-A4)
+// the case a new page starts from (a simply supported deck under HSLM-A4); no damping
+// is filled in: a run asks for one, the check then takes EN 1991-2 Table 6.6 + Δζ
 const DEFAULT_CASE = {
-  bridge: { span: 18.7, mass_per_length: 11500, frequency: 7, damping: 0.02 },
+  bridge: { span: 18.7, mass_per_length: 11500, frequency: 7 },
   train: { name: "hslm-a4", model: "moving-loads" },
   speeds: { start: 200, stop: 300, step: 10 },
 };
