@@ -270,7 +270,9 @@ function buildForm(schema) {
   $("case-fields").innerHTML = top.map((t) => tableHtml(t, tables)).join("");
   for (const f of fields) f.el = $(fieldId(f.path));
   for (const sel of document.querySelectorAll(".add-train")) {
-    sel.innerHTML += state.library.map((n) => `<option value="${escapeHtml(n)}">${escapeHtml(n)}</option>`).join("");
+    const f = FORM.byPath.get($(sel.dataset.for).dataset.path);
+    const only = [...new Set([...f.itemChoices, ...f.choices])];  // a key with its own list (the check's real trains)
+    sel.innerHTML += (only.length ? only : state.library).map((n) => `<option value="${escapeHtml(n)}">${escapeHtml(n)}</option>`).join("");
     sel.addEventListener("change", () => {
       if (!sel.value) return;
       const target = $(sel.dataset.for);
