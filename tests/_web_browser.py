@@ -16,8 +16,8 @@ import pytest
 CHROMIUM = "/usr/bin/chromium"
 ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
         "--disable-component-update", "--disable-sync", "--no-first-run"]
-READY_MS = 60_000
-"""Longest wait for the page to build its form [ms]."""
+READY_MS = 120_000
+"""Longest wait for the page to load (plotly.js is 3.5 MB) and build its form [ms]."""
 JOB_MS = 180_000
 """Longest wait for a run or a check to finish [ms] (numba may compile on first call)."""
 
@@ -50,7 +50,7 @@ def open_page(b, url: str):
     page = b.new_page(viewport={"width": 1400, "height": 1000})
     page.errors = []
     page.on("pageerror", lambda e: page.errors.append(str(e)))
-    page.goto(url + "/")
+    page.goto(url + "/", timeout=READY_MS)
     page.wait_for_selector("body[data-ready='1']", timeout=READY_MS)
     return page
 
