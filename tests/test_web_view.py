@@ -98,7 +98,9 @@ def test_schema_describes_every_table_with_units(server):
     status, s = server.json("GET", "/api/case/schema")
     assert status == 200
     assert {"bridge", "train", "speeds", "output", "analysis", "track", "check"} <= set(s["properties"])
-    span = s["$defs"]["SimplySupported"]["properties"]["span"]
+    types = {t["properties"]["type"]["const"]: t for t in s["properties"]["bridge"]["oneOf"]}
+    assert {"simply-supported", "continuous", "modes"} <= set(types)
+    span = types["simply-supported"]["properties"]["span"]
     assert "unit" in str(span) and "description" in str(span)
 
 

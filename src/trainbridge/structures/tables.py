@@ -18,6 +18,7 @@ from types import MappingProxyType
 from typing import Annotated, Any, Literal
 
 from pydantic import BeforeValidator, ValidationError, WithJsonSchema, model_validator
+from pydantic_core import PydanticCustomError
 
 from ..errors import InputError
 from ..fields import (
@@ -53,7 +54,15 @@ def _support(value):
 def _supports(value):
     if not isinstance(value, list) or not value:
         raise fail(f'expected a list like ["pinned", "fixed", 1.2e9], got {value!r}')
-    return tuple(_support(v) for v in value)
+    out = []
+    for i, v in enumerate(value):  # the entry named: bridge.supports[i]
+        if isinstance(v, (bool, list, dict)):
+            raise fail(f'expected a list like ["pinned", "fixed", 1.2e9], got {value!r}')
+        try:
+            out.append(_support(v))
+        except PydanticCustomError as exc:
+            raise InputError(f"bridge.supports[{i}]", exc.message()) from None
+    return tuple(out)
 
 
 Supports = Annotated[
