@@ -101,6 +101,8 @@ ROOT = Path(__file__).resolve().parent.parent
 
 
 def _argv(name: str, tmp: Path) -> list[str]:
+    if name == "dimensionless":  # the dimensionless SIM of the paper's Figs. 6-8
+        return ["dimensionless", "--ld", "0.75", "--eta", "1.5", "--mu", "0.02", "--json"]
     if name == "three_span":
         return ["run", str(ROOT / "examples" / "three_span.toml"), "--json"]
     case = tmp / f"{name}.toml"
@@ -112,7 +114,10 @@ def _argv(name: str, tmp: Path) -> list[str]:
     return ["run", str(case), "--json"]
 
 
-WORKLOADS = ["envelope", "check", "three_span", "dim_eurostar", "sim", "sim_3modes", "dim_unilateral"]
+WORKLOADS = [
+    "envelope", "check", "three_span", "dim_eurostar", "sim", "sim_3modes", "dim_unilateral",
+    "dimensionless",
+]
 
 
 def run(name: str) -> int:
