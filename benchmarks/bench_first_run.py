@@ -1,12 +1,16 @@
 """Benchmark: first run against second run on a fresh installation (issue 21).
 
-Run ONCE (heavy on a shared machine):  python benchmarks/bench_first_run.py [--keep DIR]
+Run ONCE (heavy on a shared machine):  python benchmarks/bench_first_run.py [--keep DIR] [--wheel W]
+
+``--wheel W`` installs an already built wheel instead of building one (``pip wheel .
+--no-deps``, timed apart), when the machine is too busy to build twice.
 
 In one go:
 1. a new virtual environment; ``pip install .`` of this checkout, timed (the
    kernels are compiled into the wheel by setup.py);
-2. every other compiled cache cleared (``NUMBA_CACHE_DIR`` to an empty
-   folder, which numba only uses for code not shipped in the wheel);
+2. no other compiled cache: a fresh environment, ``NUMBA_CACHE_DIR`` unset (when
+   set, numba would look only there and ignore the wheel's cache), so the only
+   compiled code is what the wheel brought;
 3. each command of the issue twice, first and second run, as the user types it:
    the HSLM-A envelope on the README deck (3 210 passages), the DIM Eurostar
    at 31 speeds, ``trainbridge check`` of a 20 m deck, ``examples/three_span.toml``;
@@ -88,12 +92,11 @@ def _web_dim(tb, env, cwd, case_text):
 
 def main(argv) -> int:
     keep = argv[argv.index("--keep") + 1] if "--keep" in argv else None
+    wheel = argv[argv.index("--wheel") + 1] if "--wheel" in argv else None
     work = Path(keep or tempfile.mkdtemp(prefix="tb-first-run-"))
     work.mkdir(parents=True, exist_ok=True)
-    venv, cache = work / "venv", work / "numba-cache"
+    venv = work / "venv"
     shutil.rmtree(venv, ignore_errors=True)
-    shutil.rmtree(cache, ignore_errors=True)
-    cache.mkdir()
     up0 = os.getloadavg()
     print(f"load before: {up0[0]:.1f} {up0[1]:.1f} {up0[2]:.1f}; {os.cpu_count()} cores; in {work}")
     # a copy of the checkout without caches, so nothing compiled travels along
@@ -105,10 +108,13 @@ def main(argv) -> int:
     subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True)
     t_venv = time.perf_counter() - t0
     py, tb = venv / "bin" / "python", venv / "bin" / "trainbridge"
-    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")}
-    env.update(NUMBA_CACHE_DIR=str(cache), PATH=f"{venv / 'bin'}{os.pathsep}{env['PATH']}")
-    t_install, _ = _timed([str(py), "-m", "pip", "install", "--quiet", "."], env, src)
-    print(f"venv {t_venv:.1f} s, pip install . {t_install:.1f} s")
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("PYTHONPATH", "VIRTUAL_ENV") and not k.startswith("NUMBA_CACHE")}
+    env["PATH"] = f"{venv / 'bin'}{os.pathsep}{env['PATH']}"
+    target = str(Path(wheel).resolve()) if wheel else "."
+    t_install, _ = _timed([str(py), "-m", "pip", "install", "--quiet", target], env, src)
+    print(f"venv {t_venv:.1f} s, pip install {target} {t_install:.1f} s", flush=True)
+    n_shipped = sum(1 for _ in next(venv.glob("lib/python*/site-packages/trainbridge")).rglob("*.nbc"))
 
     cases = work / "cases"
     cases.mkdir(exist_ok=True)
@@ -136,9 +142,11 @@ def main(argv) -> int:
     print("|---|---:|---:|---:|:-:|")
     for label, t1, t2, same in rows:
         print(f"| {label} | {t1:.2f} | {t2:.2f} | {t1 / t2:.2f}x | {'yes' if same else 'NO'} |")
-    print(f"\nREADME first command: pip install . {t_install:.1f} s + reproduce all {t_rep:.1f} s = "
+    print(f"\nREADME first command: pip install {'(wheel) ' if wheel else '. '}{t_install:.1f} s + reproduce all {t_rep:.1f} s = "
           f"{t_install + t_rep:.1f} s (venv creation {t_venv:.1f} s not counted)")
-    print(f"numba cache of code not in the wheel: {sum(1 for _ in cache.rglob('*.nbc'))} files")
+    site = next(venv.glob("lib/python*/site-packages/trainbridge"))
+    print(f"numba cache files in the installed package after the runs: "
+          f"{sum(1 for _ in site.rglob('*.nbc'))} (the wheel brought {n_shipped})")
     print(f"load after: {up1[0]:.1f} {up1[1]:.1f} {up1[2]:.1f}")
     if not keep:
         shutil.rmtree(work, ignore_errors=True)
