@@ -26,8 +26,6 @@ from setuptools.command.build_py import build_py
 
 HERE = Path(__file__).resolve().parent
 WORKLOADS = HERE / "build_support" / "kernel_workloads.py"
-# two groups of about equal compile time (benchmarks/bench_compile.py), one per core
-GROUPS = (["envelope", "check", "three_span", "sim_3modes"], ["dim_eurostar", "dim_unilateral", "sim", "dimensionless"])
 
 
 class BuildPyWithKernels(build_py):
@@ -37,6 +35,8 @@ class BuildPyWithKernels(build_py):
             return
         if not WORKLOADS.exists():
             return
+        sys.path.insert(0, str(WORKLOADS.parent))
+        from kernel_workloads import GROUPS
         lib = Path(self.build_lib).resolve()
         env = {k: v for k, v in os.environ.items() if not k.startswith("NUMBA_CACHE")}
         env["PYTHONPATH"] = os.pathsep.join([str(lib), env.get("PYTHONPATH", "")]).rstrip(os.pathsep)

@@ -119,6 +119,12 @@ WORKLOADS = [
     "dimensionless",
 ]
 
+# two groups of about equal compile time, one process each at wheel build (setup.py)
+GROUPS = (
+    ["envelope", "check", "three_span", "sim_3modes"],
+    ["dim_eurostar", "dim_unilateral", "sim", "dimensionless"],
+)
+
 
 def run(name: str) -> int:
     """Run one workload in this process (stdout swallowed); its exit status."""

@@ -54,3 +54,33 @@ def test_kernels_are_cached_by_default_and_bare_use_works():
     g = _compile.njit(_damped_cosine)
     assert g._cache.__class__.__name__ == "FunctionCache"
     assert g(0.0, 5.0, 0.02) == 1.0
+
+
+def test_every_kernel_module_goes_through_the_guarded_decorator():
+    """No kernel module takes njit from numba itself (the private option would escape the guard)."""
+    from pathlib import Path
+
+    import trainbridge
+
+    pkg = Path(trainbridge.__file__).parent
+    direct = [str(p.relative_to(pkg)) for p in pkg.rglob("*.py")
+              if p.name != "_compile.py" and any(
+                  line.startswith("from numba import") and "njit" in line
+                  for line in p.read_text().splitlines())]
+    assert direct == []
+
+
+def test_the_wheel_build_compiles_every_workload_once():
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parent.parent / "build_support"
+    if not root.exists():
+        pytest.skip("not a source checkout")
+    sys.path.insert(0, str(root))
+    try:
+        import kernel_workloads as kw
+    finally:
+        sys.path.remove(str(root))
+    flat = [n for g in kw.GROUPS for n in g]
+    assert sorted(flat) == sorted(kw.WORKLOADS) and len(set(flat)) == len(flat)
