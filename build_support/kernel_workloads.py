@@ -70,7 +70,7 @@ track = "ballasted"
 """,
     "sim": FIG1_DECK + """
 [train]
-name = "hslm-a1"
+name = "eurostar"
 model = "sim"
 [speeds]
 start = 200.0
@@ -79,7 +79,7 @@ step = 10.0
 """,
     "sim_3modes": README_DECK + """
 [train]
-name = "hslm-a1"
+name = "eurostar"
 model = "sim"
 [speeds]
 start = 200.0
