@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from ._compile import njit, prange
+from ._compile import njit
 
 from ._modal_propagator import (MARGIN, SUB_STEP_PHASE, affine_step, cubic_extrema, locate, poly_derivs,
                                 poly_response, state_at, step_coefficients)
@@ -37,7 +37,7 @@ FORCE_TREND = True
 step from the previous step (else the force is held at its start value in the correction)."""
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def time_grid(d, supports, speed, t_end, h0):
     """Event-aligned time grid: every instant ``(d_k + s_j)/V`` when an axle crosses a support
     ``s_j`` (entry ``s = 0``, exit ``s = length``, interior supports) is a grid point.
@@ -185,7 +185,7 @@ def parabola_extremum(a, b, y0, y1, y2, sgn):
     return y1 + beta * t + c2 * t * t
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out_mat, twist_mat,
             sine_span, knots, tphi, tdphi, tddphi,
             d, loads, comp_nt, comp_nw, comp_w, Mtt, Ctt, Ktt, Ctw, Ktw, Mww, Cww, Kww,
@@ -823,28 +823,3 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
     summary[7] = j_w
     summary[8] = j_a
     summary[9] = max_tw
-
-
-@njit(parallel=True, cache=True)
-def sweep(speeds, h0s, t_ends, length, supports, omega, zeta, modal_masses, out_mat, twist_mat,
-          sine_span, knots, tphi, tdphi, tddphi,
-          d, loads, comp_nt, comp_nw, comp_w, Mtt, Ctt, Ktt, Ctw, Ktw, Mww, Cww, Kww,
-          nz_n, nz_i, nz_l, nz_c, nz_k, cg_n, cg, exact, exact_modes, keep_all, out):
-    """Passages at every speed in parallel (no irregularities, no histories); ``out[i]`` = summary.
-
-    ``keep_all``: integrate every component to the end of the window (needed for the car-body
-    maxima; the bridge results are the same either way)."""
-    dummy2 = np.zeros((1, 1))
-    dummy1 = np.zeros(1)
-    # a run-time False (not a literal): passage is then the same compiled overload as simulate's
-    off = speeds.size < 0
-    for i in prange(speeds.size):
-        starts, steps, counts = time_grid(d, supports, speeds[i], t_ends[i], h0s[i])
-        summ = np.zeros(SUMMARY)
-        passage(starts, steps, counts, speeds[i], length, omega, zeta, modal_masses, out_mat, twist_mat,
-                sine_span, knots, tphi, tdphi, tddphi,
-                d, loads, comp_nt, comp_nw, comp_w, Mtt, Ctt, Ktt, Ctw, Ktw, Mww, Cww, Kww,
-                nz_n, nz_i, nz_l, nz_c, nz_k, cg_n, cg, exact, exact_modes, off, dummy2, dummy2, dummy2, keep_all, off,
-                dummy1, dummy1, dummy1, dummy2, summ, dummy2)
-        for j in range(SUMMARY):
-            out[i, j] = summ[j]

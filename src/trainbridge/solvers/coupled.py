@@ -448,11 +448,11 @@ def _row(vehicle, speed, summ, positions, n_twist):
 def sweep_rows(bridge, vehicle, speeds, options=None, progress=None) -> list[dict]:
     """Result rows (SPEC §8 contract) of ``vehicle`` at every speed of ``speeds`` [m/s].
 
-    No histories are stored; speeds run in parallel (numba ``prange``) on smooth rails. Row
+    No histories are stored; speeds run in parallel (threads, one passage each) on smooth rails. Row
     fields: ``train, speed_kmh, max_displacement, max_acceleration, min_contact_force_ratio,
     max_contact_force_ratio, min_contact_force_axle, min_contact_force_ratio_filtered`` (= the raw
     minimum for permanent contact) and ``lift_off_duration`` (0.0). ``progress(done, total)`` is
-    called after each chunk of speeds if given.
+    called as passages finish if given.
     """
     return _sweep_rows(bridge, vehicle, speeds, options, progress)
 
@@ -494,16 +494,43 @@ def _sweep_rows(bridge, vehicle, speeds, options=None, progress=None, exact=None
                 progress(i + 1, total)
         return rows
     out = np.zeros((total, K.SUMMARY))
-    chunk = total if progress is None else max(1, min(total, 32))
-    done = 0
-    while done < total:
-        sl = slice(done, min(total, done + chunk))
-        part = np.zeros((sl.stop - sl.start, K.SUMMARY))
-        K.sweep(np.ascontiguousarray(speeds[sl]), np.ascontiguousarray(h0s[sl]), np.ascontiguousarray(t_ends[sl]),
-                float(bridge.length), supports, omega, zeta, mb, out_mat, twist_mat, *shape_args, d, P, *pack,
-                options.kinematics == "exact", exact, _has_carbodies(vehicle), part)
-        out[sl] = part
-        done = sl.stop
-        if progress is not None:
-            progress(done, total)
+    length = float(bridge.length)
+    kin_exact = options.kinematics == "exact"
+    keep_all = _has_carbodies(vehicle)
+    dummy1, dummy2 = np.zeros(1), np.zeros((1, 1))
+
+    def one(i):
+        # the passage of simulate() (same compiled overload: no histories, smooth rails)
+        v = float(speeds[i])
+        starts, steps, counts = K.time_grid(d, supports, v, float(t_ends[i]), float(h0s[i]))
+        K.passage(starts, steps, counts, v, length, omega, zeta, mb, out_mat, twist_mat, *shape_args, d, P,
+                  *pack, kin_exact, exact, False, dummy2, dummy2, dummy2, keep_all, False,
+                  dummy1, dummy1, dummy1, dummy2, out[i], dummy2)
+
+    _in_threads(one, total, progress)
     return [_row(vehicle, v, out[i], positions, n_tw) for i, v in enumerate(speeds)]
+
+
+def _in_threads(one, total, progress=None) -> None:
+    """``one(i)`` for every ``i < total`` on numba's number of threads (the passage kernel
+    releases the GIL); ``progress(done, total)`` as passages finish, in order of completion.
+
+    Threads instead of a parallel (``prange``) twin of the passage kernel: that twin
+    compiled the whole passage a second time (docs/benchmarks.md, "First run")."""
+    import numba
+
+    workers = int(min(numba.get_num_threads(), total))
+    if workers <= 1:
+        for i in range(total):
+            one(i)
+            if progress is not None:
+                progress(i + 1, total)
+        return
+    from concurrent.futures import ThreadPoolExecutor, as_completed
+
+    with ThreadPoolExecutor(workers) as pool:
+        futures = [pool.submit(one, i) for i in range(total)]
+        for done, f in enumerate(as_completed(futures), 1):
+            f.result()
+            if progress is not None:
+                progress(done, total)
