@@ -109,13 +109,15 @@ def on_compile_start(callback) -> None:
             _CLOCK.callbacks.append(callback)
 
 
-# Seconds to compile, with an empty cache on 2 cores, everything a first command needs from
-# each kernel module (benchmarks/bench_compile.py, docs/benchmarks.md); only for the notice.
+# Seconds to compile, with an empty cache on 2 quiet cores, what a first command needs from
+# each kernel module (benchmarks/bench_compile.py: the wall seconds under load 15-20 scaled by
+# the build's CPU time, docs/benchmarks.md); only for the notice, an order of magnitude.
 _COLD_SECONDS = {
-    "_moving_loads_kernels": 25.0,
-    "_general_load_kernels": 35.0,
+    "_moving_loads_kernels": 35.0,
+    "_general_load_kernels": 55.0,
     "_coupled_kernels": 50.0,
-    "_unilateral_kernels": 40.0,
+    "_unilateral_kernels": 30.0,
+    "_kernel": 10.0,
 }
 
 
