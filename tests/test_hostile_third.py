@@ -335,3 +335,14 @@ def test_study_run_on_a_database_of_another_program(write_case, tmp_path):
 def test_study_file_nested_50000_deep(write_case, tmp_path):
     study = write_case("x = " + "[" * 50_000 + "]" * 50_000 + "\n", name="study.toml")
     refused("study", "study", "run", study, "--db", tmp_path / "s.sqlite")
+
+
+@pytest.mark.parametrize("gj, ip, field", [
+    ("1e30", "1e5", "bridge.torsional_stiffness"),
+    ("1e10", "1e-20", "bridge.polar_mass_moment"),
+    ("1e10", "1e25", "bridge.polar_mass_moment"),
+])
+def test_extreme_torsion_constants_name_themselves(write_case, gj, ip, field):
+    p = simple(write_case, bridge=f"torsional_stiffness = {gj}\npolar_mass_moment = {ip}\n"
+                                  "torsion_modes = 1\nhalf_width = 3.0", train="eccentricity = 1.0")
+    refused(field, "run", p)

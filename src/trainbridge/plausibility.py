@@ -217,7 +217,7 @@ def check_bridge(params: dict, notes: list) -> None:
         check("bridge.frequency", n0, notes, name="bridge.bending_stiffness")
     nt = first_torsion_frequency(params)
     if nt is not None:
-        check("bridge.frequency", nt, notes, name="bridge.torsional_stiffness")
+        check("bridge.frequency", nt, notes, name=_torsion_field(params))
     d = params.get("damping")
     if isinstance(d, (tuple, list)) and d and all(_is_number(x) for x in d):
         check("bridge.damping", max(d), notes)
@@ -273,6 +273,16 @@ def first_torsion_frequency(params: dict) -> float | None:
     if not spans or not all(_is_number(x) for x in (gj, ip)) or gj <= 0 or ip <= 0:
         return None
     return 1.0 / (2.0 * max(spans)) * math.sqrt(gj / ip)
+
+
+TYPICAL_TORSION = {"torsional_stiffness": 1e10, "polar_mass_moment": 1e5}
+"""GJ [N m2] and I_p [kg m2/m] of a concrete double-track deck (orders of magnitude)."""
+
+
+def _torsion_field(params: dict) -> str:
+    """The torsion constant further from its typical size (it made the frequency absurd)."""
+    key = max(TYPICAL_TORSION, key=lambda k: abs(math.log10(params[k] / TYPICAL_TORSION[k])))
+    return f"bridge.{key}"
 
 
 def check_structure_cost(params: dict) -> None:
