@@ -206,7 +206,11 @@ def check_bridge(params: dict, notes: list) -> None:
     _check_each("bridge.spans", params.get("spans"), notes, "bridge.span")
     _check_span_ratio(params.get("spans"), notes)
     _check_each("bridge.mass_per_length", params.get("mass_per_length"), notes)
-    _check_each("bridge.frequencies", params.get("frequencies"), notes, "bridge.frequency")
+    freqs = params.get("frequencies")
+    _check_each("bridge.frequencies", freqs, None, "bridge.frequency")  # every mode: refused only
+    if isinstance(freqs, (list, tuple)) and _values(freqs) is not None:
+        lowest = min(range(len(freqs)), key=lambda i: freqs[i])  # the first frequency: noted too
+        check("bridge.frequency", freqs[lowest], notes, name=f"bridge.frequencies[{lowest}]")
     _check_each("bridge.modal_masses", params.get("modal_masses"), notes)
     n0 = first_frequency(params)
     if n0 is not None:
