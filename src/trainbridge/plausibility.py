@@ -206,7 +206,11 @@ def check_bridge(params: dict, notes: list) -> None:
     _check_each("bridge.spans", params.get("spans"), notes, "bridge.span")
     _check_span_ratio(params.get("spans"), notes)
     _check_each("bridge.mass_per_length", params.get("mass_per_length"), notes)
-    _check_each("bridge.frequencies", params.get("frequencies"), notes, "bridge.frequency")
+    freqs = params.get("frequencies")
+    _check_each("bridge.frequencies", freqs, None, "bridge.frequency")  # every mode: refused only
+    if isinstance(freqs, (list, tuple)) and _values(freqs) is not None:
+        lowest = min(range(len(freqs)), key=lambda i: freqs[i])  # the first frequency: noted too
+        check("bridge.frequency", freqs[lowest], notes, name=f"bridge.frequencies[{lowest}]")
     _check_each("bridge.modal_masses", params.get("modal_masses"), notes)
     n0 = first_frequency(params)
     if n0 is not None:
@@ -217,7 +221,7 @@ def check_bridge(params: dict, notes: list) -> None:
         check("bridge.frequency", n0, notes, name="bridge.bending_stiffness")
     nt = first_torsion_frequency(params)
     if nt is not None:
-        check("bridge.frequency", nt, notes, name="bridge.torsional_stiffness")
+        check("bridge.frequency", nt, notes, name=_torsion_field(params))
     d = params.get("damping")
     if isinstance(d, (tuple, list)) and d and all(_is_number(x) for x in d):
         check("bridge.damping", max(d), notes)
@@ -273,6 +277,16 @@ def first_torsion_frequency(params: dict) -> float | None:
     if not spans or not all(_is_number(x) for x in (gj, ip)) or gj <= 0 or ip <= 0:
         return None
     return 1.0 / (2.0 * max(spans)) * math.sqrt(gj / ip)
+
+
+TYPICAL_TORSION = {"torsional_stiffness": 1e10, "polar_mass_moment": 1e5}
+"""GJ [N m2] and I_p [kg m2/m] of a concrete double-track deck (orders of magnitude)."""
+
+
+def _torsion_field(params: dict) -> str:
+    """The torsion constant further from its typical size (it made the frequency absurd)."""
+    key = max(TYPICAL_TORSION, key=lambda k: abs(math.log10(params[k] / TYPICAL_TORSION[k])))
+    return f"bridge.{key}"
 
 
 def check_structure_cost(params: dict) -> None:
