@@ -50,6 +50,10 @@ class AnalysisOptions:
         Transverse offset [m] of the line where displacement and acceleration
         are read on a deck with torsion (0: the deck axis); ``None``: the line of
         the loaded track.
+    forces : bool
+        Also compute the bending moments and shear forces at the output points
+        (mode-acceleration method, :mod:`trainbridge.solvers.forces`): rows gain
+        ``max_bending_moment``, ``min_bending_moment``, ``max_shear_force``.
     """
 
     position: float = 0.5
@@ -61,6 +65,7 @@ class AnalysisOptions:
     track: object | None = None
     positions: tuple | None = None
     output_eccentricity: float | None = None
+    forces: bool = False
 
     def __post_init__(self):
         if not (0.0 <= float(self.position) <= 1.0) or self.position != self.position:
@@ -79,6 +84,8 @@ class AnalysisOptions:
             if not math.isfinite(e):
                 raise InputError("output.eccentricity", f"must be finite, got {self.output_eccentricity!r}")
             object.__setattr__(self, "output_eccentricity", e)
+        if not isinstance(self.forces, (bool, np.bool_)):
+            raise InputError("output.forces", f"must be true or false, got {self.forces!r}")
         if self.kinematics not in KINEMATICS:
             raise InputError(
                 "analysis.kinematics", f"must be one of {', '.join(KINEMATICS)}, got {self.kinematics!r}"

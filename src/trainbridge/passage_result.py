@@ -51,6 +51,9 @@ class PassageResult:
     extra : dict
         Row fields a model computes itself (e.g. ``lift_off_duration``), put
         in :meth:`row` as they are.
+    effects : dict
+        Further history columns, name (SI unit in it) -> array (nt,): the bending
+        moments and shear forces of ``[output] forces``.
     """
 
     train: str
@@ -65,6 +68,7 @@ class PassageResult:
     span: float
     contact_forces: np.ndarray | None = None
     extra: dict = field(default_factory=dict)
+    effects: dict = field(default_factory=dict)
 
     @property
     def position(self) -> float:
@@ -158,6 +162,7 @@ class PassageResult:
         if self.contact_forces is not None:
             for k in range(self.contact_forces.shape[1]):
                 data[f"contact_force_axle_{k + 1}_N"] = self.contact_forces[:, k]
+        data.update(self.effects)
         return data
 
     def to_dict(self) -> dict:
@@ -182,7 +187,8 @@ class PassageResult:
         """Write the history as CSV: a header, then one line per time step (10 digits).
 
         Columns ``time_s, displacement_m, acceleration_m_s2`` and, when the model
-        computes them, one ``contact_force_axle_<k>_N`` per axle. ``OSError`` if
+        computes them, one ``contact_force_axle_<k>_N`` per axle, then the load
+        effects (``bending_moment_Nm``, ``shear_force_N``) with ``[output] forces``. ``OSError`` if
         ``path`` cannot be written.
         """
         cols = self.columns()

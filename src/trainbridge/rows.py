@@ -39,6 +39,9 @@ OPTIONAL_FIELDS = (
     "max_carbody_acceleration",  # m/s^2: largest car-body acceleration of a DIM consist
     "max_displacement_position",  # fraction of the length: output point of max |w| (several points)
     "max_acceleration_position",  # fraction of the length: output point of max |w''| (several points)
+    "max_bending_moment",  # N m: largest sagging moment at the output points ([output] forces)
+    "min_bending_moment",  # N m: most hogging (smallest) moment at the output points
+    "max_shear_force",  # N: largest |V| at the output points
 )
 """Fields a model may add after :data:`ROW_FIELDS`, in this order (floats)."""
 

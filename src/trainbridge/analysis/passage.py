@@ -58,4 +58,9 @@ def passage(
     from .cost import check_limits
 
     check_limits(bridge, [tr], [v], m, opts, history=True, max_work=max_work, max_memory=max_memory)
-    return fn(bridge, tr, v, opts)
+    result = fn(bridge, tr, v, opts)
+    if opts.forces:  # bending moments and shear forces at the output points
+        from .load_effects import with_load_effects
+
+        result = with_load_effects(bridge, result, opts)
+    return result

@@ -117,6 +117,10 @@ def sweep(
             part = fn(bridge, tr, v, opts, cb)
             if len(part) != v.size:
                 raise RuntimeError(f"model {m.name!r} returned {len(part)} rows for {v.size} speeds")
+            if opts.forces:  # bending moments and shear forces from each speed's passage
+                from .load_effects import add_to_rows
+
+                part = add_to_rows(bridge, tr, v, opts, m, part)
             rows += [as_row(r, s) for r, s in zip(part, v)]
             if bar is not None:
                 bar.set(offset + v.size)
@@ -202,4 +206,11 @@ def case_notes(case, history: bool = False) -> list[str]:
             f"{' and '.join(contact_keys)} {verb} no effect with permanent contact "
             '(used with analysis.contact = "unilateral")'
         )
+    if case.options.forces:
+        from .load_effects import unavailable
+
+        why = unavailable(case.bridge, m) or (
+            "two trains give rows of maxima only" if getattr(case, "second", None) is not None else None)
+        if why:
+            notes.append(f"output.forces: no bending moments or shear forces in the rows: {why}")
     return notes

@@ -54,7 +54,7 @@ BRIDGE_KEYS = tuple(dict.fromkeys(COMMON_KEYS + sum(TYPE_KEYS.values(), ())))
 TRAIN_KEYS = ("name", "file", "model", "hslm_b_forces", "hslm_b_spacing", "eccentricity", "second")
 SECOND_KEYS = ("name", "file", "eccentricity", "direction", "offset", "speed_kmh")
 SPEEDS_KEYS = ("values", "start", "stop", "step")
-OUTPUT_KEYS = ("position", "positions", "eccentricity")
+OUTPUT_KEYS = ("position", "positions", "eccentricity", "forces")
 ANALYSIS_KEYS = ("kinematics", "time_step", "contact", "hertz_constant", "contact_filter_hz")
 TRACK_KEYS = (
     "profile", "spectrum", "seed", "wavelengths", "load_distribution", "sleeper_spacing"
@@ -232,6 +232,10 @@ def _options(data: dict, base_dir: Path):
         kw["positions"] = tuple(_number("output.positions", v) for v in vals)
     if out is not None and "eccentricity" in out:
         kw["output_eccentricity"] = _number("output.eccentricity", out["eccentricity"])
+    if out is not None and "forces" in out:
+        if not isinstance(out["forces"], bool):
+            raise InputError("output.forces", f"must be true or false, got {out['forces']!r}")
+        kw["forces"] = out["forces"]
     an = _table(data, "analysis", ANALYSIS_KEYS)
     if an is not None:
         if "kinematics" in an:

@@ -1,0 +1,255 @@
+"""Bending moment and shear force histories from the modal response (mode-acceleration method).
+
+Method (Cornwell, Craig & Johnson, Earthquake Eng. Struct. Dyn. 11 (1983) 679-688;
+Clough & Penzien, *Dynamics of structures*, 2nd ed., §13-4)
+------------------------------------------------------------------------------
+The modal sum of a moment, ``M(x, t) = sum_i m_i(x) q_i(t)`` with the modal
+moment ``m_i = -EI phi_i''``, converges slowly under point loads (the static
+part of the response is spread over all modes). The mode-acceleration method
+keeps the static part exact: with ``f_i = sum_k F_k phi_i(x_k) / M_i`` the modal
+forcing,
+
+    M(x, t) = sum_k F_k(t) I_M(x, x_k(t)) + sum_i m_i(x) (q_i(t) - f_i(t) / omega_i^2)
+
+where ``I_M`` is the exact static influence line of the moment
+(:class:`~trainbridge.structures.influence.BeamInfluence`) and the modal sum
+carries only the dynamic part ``q_i - f_i / omega_i^2 = -(q_i'' + 2 zeta_i omega_i
+q_i') / omega_i^2``, which falls off as ``1 / omega_i^2`` faster than the plain
+sum. Shear: the same with ``I_V`` and the modal shear ``v_i = m_i'``.
+
+Modal coordinates: the closed form of sine modes under constant loads
+(:func:`~trainbridge.solvers.moving_loads.modal_history`); else the exact
+response of each mode to its forcing interpolated linearly between the samples
+of the time grid (first-order hold, ``scipy.signal.cont2discrete``), which is
+what the contact forces of an interaction model are known as.
+
+Conventions: SI units; loads, contact forces and deflections positive
+downward; bending moment positive sagging (``M = -EI w''``); shear
+``V = dM/dx``; ``x`` from the entry abutment; ``t = 0`` when axle 1 enters;
+axle ``k`` at ``x_k = V t - d_k``, on the deck while ``0 <= x_k <= length``;
+modal arrays ``(..., M)`` in mode order.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..structures.influence import BeamInfluence
+
+METHODS = ("mode-acceleration", "modal")
+"""``mode-acceleration`` (exact static part, the default) or the plain ``modal`` sum (for comparison)."""
+
+_SHEAR_STEP = 1e-6
+"""Step of the central difference of the modal moments giving the modal shears, relative to the length."""
+
+
+def unavailable_reason(structure) -> str | None:
+    """Why the internal forces of ``structure`` cannot be computed (``None`` when they can)."""
+    if BeamInfluence.of(structure) is not None:
+        return None
+    if hasattr(structure, "table") and hasattr(structure, "positions"):
+        return ("modes from a file give no bending stiffness along the deck, so no bending moments "
+                "(give the modal moments in a second file of the same form, bridge.moment_file)")
+    return f"{type(structure).__name__} has no beam model for the internal forces"
+
+
+@dataclass(frozen=True)
+class ForceModel:
+    """What the load effects of a structure are computed from: its static influence lines and its
+    modal moments ``m_i(x) = -EI(x) phi_i''(x)`` [N m per unit modal coordinate]."""
+
+    structure: object
+    influence: BeamInfluence
+
+    @classmethod
+    def of(cls, structure) -> "ForceModel":
+        inf = BeamInfluence.of(structure)
+        if inf is None:
+            raise ValueError(unavailable_reason(structure))
+        return cls(structure, inf)
+
+    def _stiffness_at(self, x, side: int) -> np.ndarray:
+        e, _ = self.influence._element(np.asarray(x, float), side)
+        return self.influence.stiffness[e]
+
+    def _inside(self, x, side: int) -> np.ndarray:
+        """``x`` moved off a support by 1e-10 of the length onto the side read (curvatures may jump)."""
+        x = np.asarray(x, float)
+        eps = 1e-10 * self.influence.length
+        at = np.isin(x, self.influence.nodes)
+        x = np.where(at, x + side * eps, x)
+        return np.clip(x, eps, self.influence.length - eps)
+
+    def modal_moments(self, x, side: int = -1) -> np.ndarray:
+        """``m_i(x) = -EI phi_i''(x)``, shape ``x.shape + (M,)``."""
+        xs = self._inside(x, side)
+        return -self._stiffness_at(xs, side)[..., None] * self.structure.shape_curvatures(xs)
+
+    def modal_shears(self, x, side: int = -1) -> np.ndarray:
+        """``v_i(x) = m_i'(x)`` by a central difference inside the span on the side read."""
+        h = _SHEAR_STEP * self.influence.length
+        xs = np.asarray(self._inside(x, side), float)
+        xs = np.where(np.isin(np.asarray(x, float), self.influence.nodes), xs + side * 2 * h, xs)
+        return (self.modal_moments(xs + h, side) - self.modal_moments(xs - h, side)) / (2 * h)
+
+
+def axle_forces(time, speed, axle_positions, loads, contact_forces, length):
+    """Axle positions ``x_k(t)`` [m] ``(nt, n)`` and the forces on the deck [N] (0 off it)."""
+    t = np.asarray(time, float)
+    x = speed * t[:, None] - np.asarray(axle_positions, float)[None, :]
+    F = (np.broadcast_to(np.asarray(loads, float), x.shape) if contact_forces is None
+         else np.asarray(contact_forces, float))
+    on = (x >= 0.0) & (x <= length)
+    return x, np.where(on, F, 0.0)
+
+
+def modal_forcing(structure, x, F) -> np.ndarray:
+    """``f_i(t) = sum_k F_k phi_i(x_k) / M_i`` [m/s^2], shape ``(nt, M)``."""
+    on = F != 0.0
+    f = np.zeros((x.shape[0], structure.modes))
+    rows, cols = np.nonzero(on)
+    if rows.size:
+        phi = structure.shapes(x[rows, cols])  # (n_on, M)
+        np.add.at(f, rows, phi * F[rows, cols][:, None])
+    return f / np.asarray(structure.modal_masses, float)[None, :]
+
+
+def first_order_hold(omegas, zetas, time, forcing) -> np.ndarray:
+    """Modal coordinates ``q_i`` from rest under ``forcing`` (nt, M) linear between samples.
+
+    ``q_i'' + 2 zeta_i omega_i q_i' + omega_i^2 q_i = f_i``, exact for a forcing linear in
+    each step of the uniform grid ``time``.
+    """
+    from scipy import signal
+
+    t = np.asarray(time, float)
+    dt = float(t[1] - t[0])
+    if not np.allclose(np.diff(t), dt, rtol=1e-6, atol=0.0):
+        raise ValueError("the load effects need a uniform time grid")
+    q = np.zeros_like(forcing)
+    for i, (w, z) in enumerate(zip(np.asarray(omegas, float), np.asarray(zetas, float))):
+        A = np.array([[0.0, 1.0], [-w * w, -2.0 * z * w]])
+        Ad, Bd, Cd, Dd, _ = signal.cont2discrete(
+            (A, np.array([[0.0], [1.0]]), np.array([[1.0, 0.0]]), np.zeros((1, 1))), dt, method="foh")
+        b, a = signal.ss2tf(Ad, Bd, Cd, Dd)
+        q[:, i] = signal.lfilter(b[0], a, forcing[:, i])
+    return q
+
+
+def modal_coordinates(structure, train, speed, time, x, F, constant_loads: bool) -> np.ndarray:
+    """``q(t)`` (nt, M): closed form for sine modes under constant loads, else first-order hold."""
+    if constant_loads and structure.sine_span is not None:
+        from .moving_loads import modal_history
+
+        return modal_history(structure, train, speed, time)[0]
+    return first_order_hold(structure.omegas, structure.dampings, time, modal_forcing(structure, x, F))
+
+
+@dataclass(frozen=True)
+class LoadEffects:
+    """Bending moments [N m] and shear forces [N] at reading points over time.
+
+    ``moment[:, j]`` at ``points_m[j]``; ``shear`` is the larger in magnitude of the two
+    sides where a point is a support (the sign kept), shape ``(nt, n_points)``.
+    """
+
+    points_m: np.ndarray
+    moment: np.ndarray
+    shear: np.ndarray
+
+    @property
+    def max_bending_moment(self) -> float:
+        return float(self.moment.max())
+
+    @property
+    def min_bending_moment(self) -> float:
+        return float(self.moment.min())
+
+    @property
+    def max_shear_force(self) -> float:
+        return float(np.abs(self.shear).max())
+
+    def row_fields(self) -> dict:
+        """The optional row fields of the load effects."""
+        return {"max_bending_moment": self.max_bending_moment,
+                "min_bending_moment": self.min_bending_moment,
+                "max_shear_force": self.max_shear_force}
+
+
+def load_effects(structure, train, speed: float, time, points_m, contact_forces=None,
+                 method: str = "mode-acceleration", modes: int | None = None) -> LoadEffects:
+    """Moments and shears at ``points_m`` [m] during the passage of ``train`` at ``speed`` [m/s].
+
+    Parameters
+    ----------
+    structure : Bridge or ContinuousBeam (a structure with a beam model)
+    train : AxleTrain (``positions`` [m], ``loads`` [N])
+    time : array, shape (nt,)
+        Uniform time grid [s] from ``t = 0``.
+    contact_forces : array (nt, n_axles), optional
+        Wheel-rail forces of an interaction model [N]; default the static loads.
+    method : {"mode-acceleration", "modal"}
+    modes : int, optional
+        Use only the first ``modes`` modes (default all).
+    """
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    fm = ForceModel.of(structure)
+    t = np.asarray(time, float)
+    pts = np.atleast_1d(np.asarray(points_m, float))
+    x, F = axle_forces(t, speed, train.positions, train.loads, contact_forces, structure.length)
+    q = modal_coordinates(structure, train, speed, t, x, F, contact_forces is None)
+    M = structure.modes if modes is None else int(modes)
+    q = q[:, :M]
+    if method == "mode-acceleration":
+        f = modal_forcing(structure, x, F)[:, :M]
+        q = q - f / np.asarray(structure.omegas, float)[None, :M] ** 2
+    on = F != 0.0
+    moment = np.zeros((t.size, pts.size))
+    shear = np.zeros((t.size, pts.size))
+    for j, p in enumerate(pts):
+        moment[:, j] = q @ fm.modal_moments(np.array(p), -1)[:M]
+        if method == "mode-acceleration":
+            moment[:, j] += _static(fm.influence.line(p, "moment"), x, F, on)
+        sides = (-1, 1) if np.isin(p, fm.influence.nodes[1:-1]) else ((1,) if p <= 0.0 else (-1,))
+        best = None
+        for side in sides:
+            v = q @ fm.modal_shears(np.array(p), side)[:M]
+            if method == "mode-acceleration":
+                v += _static(fm.influence.line(p, "shear", side), x, F, on)
+            best = v if best is None or np.abs(v).max() > np.abs(best).max() else best
+        shear[:, j] = best
+    return LoadEffects(pts, moment, shear)
+
+
+def _static(line, x, F, on) -> np.ndarray:
+    """``sum_k F_k I(x_k)`` per instant of the axles on the deck."""
+    out = np.zeros(x.shape[0])
+    rows, cols = np.nonzero(on)
+    if rows.size:
+        np.add.at(out, rows, F[rows, cols] * line(x[rows, cols]))
+    return out
+
+
+def static_crawl(structure, train, points_m, step: float = 0.05) -> LoadEffects:
+    """Static load effects of ``train`` moved across the deck in steps of ``step`` [m] (M_stat).
+
+    ``time`` of the result is the distance travelled by axle 1 [m].
+    """
+    fm = ForceModel.of(structure)
+    pts = np.atleast_1d(np.asarray(points_m, float))
+    s = np.arange(0.0, train.positions[-1] + structure.length + step, step)
+    # and every instant an axle stands on a reading point or a support (the peaks of the lines)
+    marks = np.concatenate([pts, fm.influence.nodes])
+    s = np.unique(np.concatenate([s, (marks[:, None] + np.asarray(train.positions)[None, :]).ravel()]))
+    x, F = axle_forces(s, 1.0, train.positions, train.loads, None, structure.length)
+    on = F != 0.0
+    moment = np.column_stack([_static(fm.influence.line(p, "moment"), x, F, on) for p in pts])
+    shear = []
+    for p in pts:
+        sides = (-1, 1) if np.isin(p, fm.influence.nodes[1:-1]) else ((1,) if p <= 0.0 else (-1,))
+        cand = [_static(fm.influence.line(p, "shear", sd), x, F, on) for sd in sides]
+        shear.append(max(cand, key=lambda v: np.abs(v).max()))
+    return LoadEffects(pts, moment, np.column_stack(shear))
