@@ -100,7 +100,7 @@ def test_cli_trains_json_and_table():
     out = run_trainbridge("trains", "--json")
     assert out.returncode == 0, out.stderr
     rows = json.loads(out.stdout)
-    assert all(set(r) == {"name", "axles", "length", "total_load", "source"} for r in rows)
+    assert all(set(r) == {"name", "axles", "length", "total_load", "source", "speed_kmh"} for r in rows)
     ice2 = next(r for r in rows if r["name"] == "ice2")
     assert (ice2["axles"], ice2["length"], ice2["total_load"]) == (56, 350.52, 6936e3)
     table = run_trainbridge("trains")

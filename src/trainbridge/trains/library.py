@@ -134,10 +134,12 @@ def theoretical(n_axles: int = 15, spacing: float = 18.7, load: float = 150e3) -
     return AxleTrain(f"theoretical-{n}", np.arange(n) * spacing, np.full(n, load))
 
 
-REAL = ("ice2", "talgo350", "ave-s103")
+REAL = ("ice2", "talgo350", "ave-s103", "ave-s100")
 """Names of the real trains of :mod:`trainbridge.trains.real`."""
 
-BUILTIN = ("eurostar",) + tuple(f"hslm-a{i}" for i in range(1, 11)) + REAL
+from .fatigue_trains import NAMES as FATIGUE
+
+BUILTIN = ("eurostar",) + tuple(f"hslm-a{i}" for i in range(1, 11)) + REAL + FATIGUE
 """Names of the built-in trains in case files (and ``"hslm-b"``, which needs the span)."""
 
 SOURCES = {
@@ -164,6 +166,10 @@ def axle_train(name: str, *, span=None, forces=None, spacing=None) -> AxleTrain:
         from .real import REAL_TRAINS
 
         return REAL_TRAINS[key][0]()
+    if key in FATIGUE:
+        from .fatigue_trains import fatigue_train
+
+        return fatigue_train(key)
     if key == "hslm-b":
         from .hslm_b import hslm_b
 
@@ -189,13 +195,28 @@ def source(name: str) -> str:
         from .real import REAL_TRAINS
 
         return REAL_TRAINS[key][1]
+    if key in FATIGUE:
+        from .fatigue_trains import SOURCE
+
+        return SOURCE
     if key in SOURCES:
         return SOURCES[key]
     raise InputError("train.name", f"unknown train {name!r}; built-in: {', '.join(BUILTIN)}")
 
 
+def speed_kmh(name: str) -> float | None:
+    """The train's own speed [km/h] (the fatigue trains of EN 1991-2 Annex D), else ``None``."""
+    key = str(name).strip().lower()
+    if key in FATIGUE:
+        from .fatigue_trains import speed_kmh as fatigue_speed
+
+        return fatigue_speed(key)
+    return None
+
+
 def library() -> list[dict]:
-    """Every built-in train as ``{"name", "axles", "length" [m], "total_load" [N], "source"}``.
+    """Every built-in train as ``{"name", "axles", "length" [m], "total_load" [N], "source",
+    "speed_kmh"}`` (``speed_kmh``: the fatigue trains' own speed, else ``None``).
 
     HSLM-B is not listed: its number of forces and their spacing depend on the
     span and are given with it (:mod:`trainbridge.trains.hslm_b`).
@@ -210,6 +231,7 @@ def library() -> list[dict]:
                 "length": t.length,
                 "total_load": t.total_load,
                 "source": source(name),
+                "speed_kmh": speed_kmh(name),
             }
         )
     return out

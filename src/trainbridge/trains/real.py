@@ -15,6 +15,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..units import GRAVITY
+from .ave_s100 import SOURCE as _AVE_S100_SOURCE
+from .ave_s100 import ave_s100 as _ave_s100
 from .axles import AxleTrain
 
 # ---------------------------------------------------------------------------
@@ -118,5 +120,6 @@ REAL_TRAINS = {
         ave_s103,
         "Goicolea (2014), Simplified mechanical description of AVE S-103, oa.upm.es/43946",
     ),
+    "ave-s100": (_ave_s100, _AVE_S100_SOURCE),
 }
 """Name -> (factory, short source) of the real trains of this module."""
