@@ -21,6 +21,10 @@ COMMANDS = {
         "trainbridge.cli.dimensionless",
         "minimum normalized contact force of the dimensionless SIM (paper §3)",
     ),
+    "fatigue": (
+        "trainbridge.cli.fatigue",
+        "fatigue damage of the bending stress under a traffic of trains (EN 1993-1-9, rainflow, Miner)",
+    ),
     "study": ("trainbridge.cli.study", "parametric studies: run, resume, export"),
     "reproduce": ("trainbridge.cli.reproduce", "regenerate the paper's figures and tables"),
     "trains": ("trainbridge.cli.trains", "the built-in trains: axles, length, load and source"),
