@@ -1,0 +1,141 @@
+"""Bending moments and shear forces: static influence lines against closed forms, the
+mode-acceleration method against the plain modal sum with many modes and against an FE
+beam integrated in time here (Newmark, all its modes)."""
+
+import numpy as np
+import pytest
+import scipy.linalg
+
+from _fe_beam import FEBeam
+from trainbridge.bridge import Bridge
+from trainbridge.solvers.forces import load_effects, static_crawl
+from trainbridge.structures.continuous import ContinuousBeam
+from trainbridge.structures.influence import BeamInfluence
+from trainbridge.trains.axles import AxleTrain
+
+EI = 3.0e10
+
+
+# -- static: closed forms -----------------------------------------------------------
+@pytest.mark.parametrize("L", [10.0, 25.0])
+def test_simple_span_midspan_moment_is_PL_over_4(L):
+    inf = BeamInfluence([L], EI)
+    assert inf.moment(L / 2, L / 2) == pytest.approx(L / 4, rel=1e-12)
+    a = 0.3 * L  # M(x) under a load at a: P a (L - x) / L right of it
+    assert inf.moment(0.7 * L, a) == pytest.approx(a * 0.3 * L / L, rel=1e-12)
+    assert inf.shear(0.5 * L, a) == pytest.approx(-a / L, rel=1e-12)  # right of the load: -P a / L
+    assert inf.shear(0.2 * L, a) == pytest.approx((L - a) / L, rel=1e-12)  # left of it: +P b / L
+    assert inf.deflection(L / 2, L / 2) == pytest.approx(L**3 / (48 * EI), rel=1e-12)
+    # the static crawl of one axle peaks at P L / 4
+    crawl = static_crawl(Bridge(L, 10000.0, bending_stiffness=EI, modes=1), AxleTrain("p", [0.0], [1e5]), [L / 2])
+    assert crawl.max_bending_moment == pytest.approx(1e5 * L / 4, rel=1e-12)
+
+
+@pytest.mark.parametrize("k", [None, 5e8, 5e7])
+def test_two_span_support_moment_by_three_moment_equation(k):
+    """Equal spans L, a unit load at a in span 1; middle support rigid or a spring k.
+
+    Rigid (three-moment equation): M_B = -a (L^2 - a^2) / (4 L^2). With a spring: the
+    middle reaction R from compatibility of the 2L simple beam, w_P(L) = R (L^3/(6 EI) + 1/k),
+    w_P(L) = a (3 L^2 - a^2) / (12 EI); then M_B = a/2 - R L/2."""
+    L, a = 20.0, 7.0
+    inf = BeamInfluence([L, L], EI, ["pinned", "pinned" if k is None else k, "pinned"])
+    wp = a * (3 * L**2 - a**2) / (12 * EI)
+    R = wp / (L**3 / (6 * EI) + (0.0 if k is None else 1.0 / k))
+    expected = a / 2 - R * L / 2
+    if k is None:
+        assert expected == pytest.approx(-a * (L**2 - a**2) / (4 * L**2), rel=1e-12)
+    assert inf.moment(L, a) == pytest.approx(expected, rel=1e-10)
+    # shear just left and right of the middle support: V_left = (M_B - M(a-side)) from statics
+    RA = (1.0 * (L - a) + expected) / L  # moments about B of the left span
+    assert inf.shear(L, a, side=-1) == pytest.approx(RA - 1.0, rel=1e-10)
+
+
+def test_fixed_end_moment():
+    L, a = 12.0, 4.0
+    inf = BeamInfluence([L], EI, ["fixed", "fixed"])
+    b = L - a
+    assert inf.moment(0.0, a, side=1) == pytest.approx(-a * b**2 / L**2, rel=1e-10)
+
+
+# -- dynamic: mode acceleration --------------------------------------------------------
+def _single_axle_history(bridge, method, modes, speed=50.0, point=None):
+    train = AxleTrain("p", [0.0, 3.0], [2e5, 2e5])
+    t = np.linspace(0.0, (bridge.length + 3.0) / speed, 3001)
+    x = bridge.length / 2 if point is None else point
+    eff = load_effects(bridge, train, speed, t, [x], method=method, modes=modes)
+    return t, speed * t[:, None] - train.positions[None, :], eff.moment[:, 0]
+
+
+def test_mode_acceleration_with_3_modes_matches_modal_sum_with_100_away_from_loads():
+    b = Bridge(20.0, 12000.0, bending_stiffness=EI, damping=0.02, modes=100)
+    t, x, m3 = _single_axle_history(b, "mode-acceleration", 3)
+    _, _, m100 = _single_axle_history(b, "modal", 100)
+    _, _, plain3 = _single_axle_history(b, "modal", 3)
+    _, _, ma100 = _single_axle_history(b, "mode-acceleration", 100)
+    peak = np.abs(m100).max()
+    away = np.all(np.abs(x - 10.0) > 1.0, axis=1)
+    assert np.abs(m3 - m100)[away].max() < 0.01 * peak
+    # under the loads the plain sum converges slowly: with 3 modes it is off by several %,
+    # the mode-acceleration result with 3 modes is not
+    assert np.abs(plain3 - ma100).max() > 0.02 * peak
+    assert np.abs(m3 - ma100).max() < 0.005 * peak
+    assert np.abs(m100 - ma100).max() < 0.01 * peak  # both converge to the same history
+
+
+def _fe_newmark_moment(spans, m, EIv, damping, train, speed, x_read, t, elements=40):
+    """Moment at node ``x_read`` of an FE beam under travelling loads: Newmark average
+    acceleration on all DOFs, modal damping on every FE mode, moment from the Hermite
+    curvatures of the two elements at the node (averaged)."""
+    beam = FEBeam(spans, m, EIv, None, elements)
+    K, M = beam.K, beam.M
+    w2, Phi = scipy.linalg.eigh(K, M)
+    C = M @ Phi @ np.diag(2 * damping * np.sqrt(w2)) @ Phi.T @ M
+    eye = np.eye(beam.ndof)
+    P = np.asarray(train.loads, float)
+
+    def force(tt):
+        xk = speed * tt - np.asarray(train.positions)
+        on = (xk >= 0) & (xk <= beam.length)
+        if not on.any():
+            return np.zeros(beam.free.size)
+        return (beam.interpolate(eye, xk[on]).T @ P[on])[beam.free]
+
+    dt = t[1] - t[0]
+    Keff = K + 2 / dt * C + 4 / dt**2 * M
+    lu = scipy.linalg.lu_factor(Keff)
+    u = np.zeros(beam.free.size); v = np.zeros_like(u); a = np.zeros_like(u)
+    j = int(np.argmin(np.abs(beam.nodes - x_read)))
+    h = beam.nodes[j] - beam.nodes[j - 1]
+    out = []
+    full = np.zeros(beam.ndof)
+    for tt in t:
+        if tt > 0:
+            rhs = force(tt) + M @ (4 / dt**2 * u + 4 / dt * v + a) + C @ (2 / dt * u + v)
+            un = scipy.linalg.lu_solve(lu, rhs)
+            vn = 2 / dt * (un - u) - v
+            a = 4 / dt**2 * (un - u) - 4 / dt * v - a
+            u, v = un, vn
+        full[beam.free] = u
+        left = full[2 * (j - 1): 2 * j + 2]  # element ending at node j, curvature at xi = 1
+        right = full[2 * j: 2 * j + 4]  # element starting at node j, curvature at xi = 0
+        k_left = (6 * left[0] + 2 * h * left[1] - 6 * left[2] + 4 * h * left[3]) / h**2
+        k_right = (-6 * right[0] - 4 * h * right[1] + 6 * right[2] - 2 * h * right[3]) / h**2
+        out.append(-EIv * 0.5 * (k_left + k_right))
+    return np.array(out)
+
+
+def test_mode_acceleration_matches_an_fe_beam_at_the_middle_support():
+    spans, m, zeta, speed = [20.0, 20.0], 12000.0, 0.02, 200 / 3.6
+    train = AxleTrain("t", [0.0, 3.0, 17.0, 20.0], [1.7e5] * 4)
+    deck = ContinuousBeam(spans, m, EI, damping=zeta, modes=4)
+    t = np.linspace(0.0, (40.0 + 20.0) / speed + 0.3, 4001)
+    ma = load_effects(deck, train, speed, t, [20.0]).moment[:, 0]
+    fe = _fe_newmark_moment(spans, m, EI, zeta, train, speed, 20.0, t)
+    peak = np.abs(fe).max()
+    assert peak > 1e5
+    assert np.abs(ma - fe).max() < 0.015 * peak  # measured 0.65 %
+    plain = load_effects(deck, train, speed, t, [20.0], method="modal").moment[:, 0]
+    assert np.abs(plain - fe).max() > 0.05 * peak  # the plain sum of 4 modes: 16 % off
+    static = static_crawl(deck, train, [20.0])
+    assert static.min_bending_moment < 0.0  # hogging over the pier
