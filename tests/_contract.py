@@ -16,6 +16,10 @@ ROW_FIELDS_SPEC = [
     "lift_off_duration",
 ]
 
+# SPEC §16: rows of a run on a simply supported or continuous deck (a model with time
+# histories) gain the load effects at the reading point, after the fields above.
+FORCE_FIELDS_SPEC = ["max_bending_moment", "min_bending_moment", "max_shear_force"]
+
 # SPEC §10, Eurocode check: the keys of `trainbridge check CASE.toml --json`, in order.
 CHECK_KEYS_SPEC = [
     "damping",

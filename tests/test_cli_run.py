@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from _cli import run_trainbridge
 from _cli_run_reference import CASE_MAXIMA, RTOL, SWEEP_GOVERNING
-from _contract import ROW_FIELDS_SPEC
+from _contract import FORCE_FIELDS_SPEC, ROW_FIELDS_SPEC
 
 from trainbridge.cli import main
 
@@ -31,7 +31,7 @@ stop = 310.0
 step = 5.0
 """
 
-FIELDS = ROW_FIELDS_SPEC  # SPEC §8 + §10, written out independently in tests/_contract.py
+FIELDS = ROW_FIELDS_SPEC + FORCE_FIELDS_SPEC  # SPEC §8 + §10 + §16, written out in tests/_contract.py
 
 
 def _run(args, capsys):
@@ -109,7 +109,8 @@ def test_history_csv_and_plot(write_case, tmp_path, capsys):
     json.loads(out)
     with open(hist) as fh:
         rows = list(csv.reader(fh))
-    assert rows[0] == ["time_s", "displacement_m", "acceleration_m_s2"]  # no contact forces for TLM
+    # no contact forces for TLM; the load effects at the reading point (SPEC §16)
+    assert rows[0] == ["time_s", "displacement_m", "acceleration_m_s2", "bending_moment_Nm", "shear_force_N"]
     t = np.array([float(r[0]) for r in rows[1:]])
     a = np.array([float(r[2]) for r in rows[1:]])
     assert t[0] == 0.0 and np.all(np.diff(t) > 0)
@@ -118,6 +119,8 @@ def test_history_csv_and_plot(write_case, tmp_path, capsys):
     # the sampled history against the sweep's exact maxima: within the 2e-3 that the fast
     # path keeps against finely sampled histories (test_moving_loads); measured 1.1e-4
     assert np.abs(a).max() == pytest.approx(ref["max_acceleration"], rel=2e-3)
+    moment = np.array([float(r[3]) for r in rows[1:]])
+    assert moment.max() == pytest.approx(ref["max_bending_moment"], rel=1e-6)
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
@@ -177,7 +180,7 @@ def test_sim_train_file_history_has_contact_forces(write_case, tmp_path, capsys)
     assert list(row) == FIELDS and row["train"] == "three" and row["speed_kmh"] == 300.0
     assert row["min_contact_force_ratio"] < 1.0 < row["max_contact_force_ratio"]
     header = hist.read_text().splitlines()[0].split(",")
-    assert header[3:] == [f"contact_force_axle_{k}_N" for k in (1, 2, 3)]
+    assert header[3:] == [f"contact_force_axle_{k}_N" for k in (1, 2, 3)] + ["bending_moment_Nm", "shear_force_N"]
 
 
 def test_progress_bar(capsys):
@@ -226,7 +229,7 @@ def test_sweep_result_api(tmp_path):
     one = res.for_train("hslm-a5")
     assert np.allclose(one["max_acceleration"], res.max_acceleration[1])
     df = res.to_dataframe()
-    assert list(df.columns) == FIELDS and len(df) == 6
+    assert list(df.columns) == ROW_FIELDS_SPEC and len(df) == 6  # the API sweep: no forces unless asked
     ax = res.plot()
     ax.figure.savefig(tmp_path / "s.png")
     with pytest.raises(KeyError):

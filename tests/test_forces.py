@@ -139,3 +139,23 @@ def test_mode_acceleration_matches_an_fe_beam_at_the_middle_support():
     assert np.abs(plain - fe).max() > 0.05 * peak  # the plain sum of 4 modes: 16 % off
     static = static_crawl(deck, train, [20.0])
     assert static.min_bending_moment < 0.0  # hogging over the pier
+
+
+def test_first_order_hold_on_a_non_uniform_grid():
+    """Interaction models step non-uniformly: the step-by-step exact recurrence against the
+    filter on a 100x finer uniform grid of the same piecewise-linear forcing, and against
+    the static limit (a constant force F gives q = F / omega^2 once the motion has died out)."""
+    from trainbridge.solvers.forces import first_order_hold
+
+    om, z = np.array([20.0, 60.0, 150.0]), np.array([0.02, 0.02, 0.05])
+    rng = np.random.default_rng(1)
+    tn = np.sort(np.concatenate([[0.0, 2.0], rng.uniform(0.0, 2.0, 1500)]))
+    fn = (np.sin(7 * tn) + (tn > 0.5))[:, None] * np.ones(3)
+    qn = first_order_hold(om, z, tn, fn)
+    tf = np.linspace(0.0, 2.0, 200001)
+    qf = first_order_hold(om, z, tf, np.interp(tf, tn, fn[:, 0])[:, None] * np.ones(3))
+    for i in range(3):
+        assert np.abs(np.interp(tn, tf, qf[:, i]) - qn[:, i]).max() < 1e-5 * np.abs(qn[:, i]).max()
+    tc = np.concatenate([[0.0], np.sort(rng.uniform(0.0, 60.0, 3000)), [60.0]])
+    qc = first_order_hold(om, z, tc, np.ones((tc.size, 3)))
+    assert qc[-1] == pytest.approx(1.0 / om**2, rel=1e-6)

@@ -6,7 +6,7 @@ import csv
 import json
 
 from _cli import run_trainbridge
-from _contract import ROW_FIELDS_SPEC
+from _contract import FORCE_FIELDS_SPEC, ROW_FIELDS_SPEC
 
 import trainbridge as tb
 
@@ -39,7 +39,7 @@ def test_run_case_from_a_parsed_table():
     import tomllib
 
     res = tb.run_case(tomllib.loads(CASE))
-    assert [list(r) for r in res.rows] == [ROW_FIELDS_SPEC] * 4
+    assert [list(r) for r in res.rows] == [ROW_FIELDS_SPEC + FORCE_FIELDS_SPEC] * 4
     assert [(r["train"], r["speed_kmh"]) for r in res.rows] == [
         (t, v) for t in ("hslm-a1", "hslm-a4") for v in (200.0, 250.0)
     ]
@@ -51,7 +51,7 @@ def test_sweep_to_csv_round_trips(write_case, tmp_path):
     res.to_csv(out)
     with open(out, newline="") as fh:
         rows = list(csv.DictReader(fh))
-    assert list(rows[0]) == ROW_FIELDS_SPEC
+    assert list(rows[0]) == ROW_FIELDS_SPEC + FORCE_FIELDS_SPEC
     for got, want in zip(rows, res.rows):
         assert got["train"] == want["train"]
         for k in ROW_FIELDS_SPEC[1:]:

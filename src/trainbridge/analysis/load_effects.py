@@ -1,4 +1,4 @@
-"""Bending moments and shear forces of passages and sweeps (``[output] forces = true``).
+"""Bending moments and shear forces of passages and sweeps (``[output] forces``).
 
 Every model with time histories (travelling loads, SIM, DIM) gives the forces
 the axles put on the deck; the moments and shears at the output points follow
@@ -8,9 +8,12 @@ part of the modes. Rows gain ``max_bending_moment`` and ``min_bending_moment``
 [N m, sagging positive] and ``max_shear_force`` [N, absolute], over the output
 points; histories gain ``bending_moment_Nm`` and ``shear_force_N`` at the first.
 
-Structures without a beam model (modes from a file, decks with torsion) and
-models without histories give no load effects: the row keys are absent and
-:func:`unavailable` says why.
+A case of ``trainbridge run`` computes them by default wherever they exist (a
+simply supported or continuous deck, a model with time histories, one train);
+``[output] forces = false`` turns them off, ``true`` asks for them (and then a case
+where they do not exist says why). Structures without a beam model (modes from a
+file, decks with torsion) and models without histories give no load effects: the
+row keys are absent and :func:`unavailable` says why.
 """
 
 from __future__ import annotations
@@ -28,6 +31,30 @@ def unavailable(bridge, model) -> str | None:
     if not model.histories:
         return f"model {model.name} gives envelope estimates only, no time history to take forces from"
     return unavailable_reason(bridge)
+
+
+def run_default(bridge, model, options, output_table, second=None):
+    """``options`` of a ``trainbridge run`` case with ``forces`` on where the load effects
+    exist, unless ``[output] forces`` is given (then as given)."""
+    if isinstance(output_table, dict) and "forces" in output_table:
+        return options
+    if bridge is None or second is not None or unavailable(bridge, model) is not None:
+        return options
+    return dataclasses.replace(options, forces=True)
+
+
+def note(case, model) -> str | None:
+    """The one line of ``run`` about missing load effects: asked for and impossible, or a
+    deck from a mode file (whose moments need ``bridge.moment_file``); else ``None``."""
+    raw = getattr(case, "raw", None)
+    out = raw.get("output") if isinstance(raw, dict) else None
+    asked = isinstance(out, dict) and out.get("forces") is True
+    from_file = hasattr(case.bridge, "table") and hasattr(case.bridge, "positions")
+    if not (asked or (from_file and not (isinstance(out, dict) and out.get("forces") is False))):
+        return None
+    why = unavailable(case.bridge, model) or (
+        "two trains give rows of maxima only" if getattr(case, "second", None) is not None else None)
+    return f"no bending moments or shear forces in the rows: {why}" if why else None
 
 
 def reading_points(bridge, options) -> np.ndarray:

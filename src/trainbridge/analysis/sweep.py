@@ -206,11 +206,9 @@ def case_notes(case, history: bool = False) -> list[str]:
             f"{' and '.join(contact_keys)} {verb} no effect with permanent contact "
             '(used with analysis.contact = "unilateral")'
         )
-    if case.options.forces:
-        from .load_effects import unavailable
+    from .load_effects import note as forces_note
 
-        why = unavailable(case.bridge, m) or (
-            "two trains give rows of maxima only" if getattr(case, "second", None) is not None else None)
-        if why:
-            notes.append(f"output.forces: no bending moments or shear forces in the rows: {why}")
+    line = forces_note(case, m)
+    if line:
+        notes.append(line)
     return notes

@@ -472,6 +472,11 @@ def parse_case(data: dict, base_dir=None, command: str = "run", path=None) -> Ca
     options, track = _options(data, base)
     second = _second_train(tt, base, model, params)
     _check_outputs_for_model(model, params, options, data.get("output"), second)
+    if command == "run":  # bending moments and shear forces wherever they exist
+        from ..analysis.load_effects import run_default
+        from ..models import get_model
+
+        options = run_default(bridge, get_model(model), options, data.get("output"), second)
     return Case(
         path=Path(path) if path is not None else None,
         bridge=bridge,

@@ -120,21 +120,61 @@ def first_order_hold(omegas, zetas, time, forcing) -> np.ndarray:
     """Modal coordinates ``q_i`` from rest under ``forcing`` (nt, M) linear between samples.
 
     ``q_i'' + 2 zeta_i omega_i q_i' + omega_i^2 q_i = f_i``, exact for a forcing linear in
-    each step of the uniform grid ``time``.
+    each step of ``time`` (uniform: ``scipy.signal`` filter; else the matrix exponential
+    of each step, all at once).
     """
     from scipy import signal
 
     t = np.asarray(time, float)
-    dt = float(t[1] - t[0])
-    if not np.allclose(np.diff(t), dt, rtol=1e-6, atol=0.0):
-        raise ValueError("the load effects need a uniform time grid")
-    q = np.zeros_like(forcing)
-    for i, (w, z) in enumerate(zip(np.asarray(omegas, float), np.asarray(zetas, float))):
+    dt = np.diff(t)
+    if np.allclose(dt, dt[0], rtol=1e-9, atol=0.0):
+        q = np.zeros_like(forcing)
+        for i, (w, z) in enumerate(zip(np.asarray(omegas, float), np.asarray(zetas, float))):
+            A = np.array([[0.0, 1.0], [-w * w, -2.0 * z * w]])
+            Ad, Bd, Cd, Dd, _ = signal.cont2discrete(
+                (A, np.array([[0.0], [1.0]]), np.array([[1.0, 0.0]]), np.zeros((1, 1))), float(dt[0]), method="foh")
+            b, a = signal.ss2tf(Ad, Bd, Cd, Dd)
+            q[:, i] = signal.lfilter(b[0], a, forcing[:, i])
+        return q
+    return _first_order_hold_steps(np.asarray(omegas, float), np.asarray(zetas, float), dt, forcing)
+
+
+def _first_order_hold_steps(omegas, zetas, dt, forcing) -> np.ndarray:
+    """The same on a non-uniform grid, step by step: with ``x = [q, q']``, ``A`` the
+    oscillator's matrix, ``B = [0, 1]``, ``Phi = exp(A dt)`` (closed form below critical
+    damping, else ``scipy.linalg.expm``):
+    ``x_{n+1} = Phi x_n + A^-1 (Phi - I) B f_n + (A^-2 (Phi - I) - dt A^-1) B (f_{n+1} - f_n) / dt``."""
+    nt = forcing.shape[0]
+    q = np.zeros((nt, omegas.size))
+    eye = np.eye(2)
+    for i, (w, z) in enumerate(zip(omegas, zetas)):
         A = np.array([[0.0, 1.0], [-w * w, -2.0 * z * w]])
-        Ad, Bd, Cd, Dd, _ = signal.cont2discrete(
-            (A, np.array([[0.0], [1.0]]), np.array([[1.0, 0.0]]), np.zeros((1, 1))), dt, method="foh")
-        b, a = signal.ss2tf(Ad, Bd, Cd, Dd)
-        q[:, i] = signal.lfilter(b[0], a, forcing[:, i])
+        if z < 1.0:
+            sig, wd = z * w, w * np.sqrt(1.0 - z * z)
+            e, c, s_ = np.exp(-sig * dt), np.cos(wd * dt), np.sin(wd * dt)
+            Phi = np.empty((dt.size, 2, 2))
+            Phi[:, 0, 0] = e * (c + sig / wd * s_)
+            Phi[:, 0, 1] = e * s_ / wd
+            Phi[:, 1, 0] = -e * w * w / wd * s_
+            Phi[:, 1, 1] = e * (c - sig / wd * s_)
+        else:
+            from scipy.linalg import expm
+
+            Phi = np.array([expm(A * h) for h in dt])
+        Ainv = np.linalg.inv(A)
+        G1 = np.einsum("ij,njk->nik", Ainv, Phi - eye)[:, :, 1]  # times B = [0, 1]
+        G2 = (np.einsum("ij,njk->nik", Ainv @ Ainv, Phi - eye)[:, :, 1]
+              - dt[:, None] * Ainv[None, :, 1])
+        f = forcing[:, i]
+        drive = G1 * f[:-1, None] + G2 * (np.diff(f) / dt)[:, None]
+        x0, x1 = 0.0, 0.0
+        out = q[:, i]
+        P = Phi.tolist()
+        d = drive.tolist()
+        for n in range(nt - 1):
+            (p00, p01), (p10, p11) = P[n]
+            x0, x1 = p00 * x0 + p01 * x1 + d[n][0], p10 * x0 + p11 * x1 + d[n][1]
+            out[n + 1] = x0
     return q
 
 
