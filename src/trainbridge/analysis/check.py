@@ -518,6 +518,10 @@ def check(
         "comfort": comfort_info,
         "twist": twist_info,
     }
+    if getattr(options, "forces", False):  # [output] forces: phi'dyn of the moments, 6.4.6.5(3)
+        from .load_effects import check_load_effects
+
+        info["load_effects"] = check_load_effects(b, train_objs, speeds, model, options, phi_s, w * phi_pp)
     governing = None
     if histories:
         from .passage import passage

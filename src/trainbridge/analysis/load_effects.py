@@ -95,3 +95,78 @@ def add_to_rows(bridge, train, speeds, options, model, rows) -> list[dict]:
         eff = passage_effects(bridge, simulate(bridge, train, float(speed), options), pts)
         out.append({**row, **eff.row_fields()})
     return out
+
+
+LOAD_EFFECT_STEP_KMH = 5.0
+"""Speed step [km/h] of the load-effect sweep of the check (at least the check's own step)."""
+
+
+def check_points(bridge) -> dict:
+    """Reading points [m] of the check's load effects: ``{"midspan": [...], "support": [...]}``
+    (the middle of every span, every interior support)."""
+    from ..structures.influence import BeamInfluence
+
+    nodes = BeamInfluence.of(bridge).nodes
+    return {"midspan": [float(x) for x in 0.5 * (nodes[1:] + nodes[:-1])],
+            "support": [float(x) for x in nodes[1:-1]]}
+
+
+def check_load_effects(bridge, trains, speeds, model, options, phi_static,
+                       phi_irregularity, step_kmh: float = LOAD_EFFECT_STEP_KMH) -> dict | None:
+    """phi'dyn of the bending moments and the design load effect of EN 1991-2 6.4.6.5(3).
+
+    For every train and speed (the check's speeds, thinned to ``step_kmh``): the passage's
+    moment history at the midspans (largest sagging) and over the interior supports (most
+    hogging), divided by the same train's static crawl; ``phi'dyn = max ratio - 1``.
+    Design load effect ``max(Phi x LM71, (1 + phi'dyn + phi''/2) x the train's static effect)``
+    (``phi_irregularity`` = ``phi''/2`` or ``phi''`` by the maintenance), per point kind, with
+    the largest static effect of the trains.
+    ``None`` when the structure has no beam model.
+    """
+    from ..models import get_model
+    from ..solvers.forces import lm71_moment, static_crawl
+    from .passage import passage
+
+    if unavailable(bridge, get_model(model)) is not None:
+        return None
+    pts = check_points(bridge)
+    kinds = [k for k in ("midspan", "support") if pts[k]]
+    allx = [x for k in kinds for x in pts[k]]
+    v = np.asarray(speeds, float)
+    dv_kmh = 3.6 * float(np.min(np.diff(v))) if v.size > 1 else step_kmh
+    every = max(1, int(round(step_kmh / dv_kmh)))
+    v = np.unique(np.concatenate([v[::every], v[-1:]]))
+    opts = dataclasses.replace(options, forces=False) if options is not None else None
+    out = {"step_kmh": float(3.6 * (v[1] - v[0])) if v.size > 1 else None, "speeds": int(v.size)}
+    for kind in kinds:
+        out[kind] = {"positions": pts[kind], "phi_dyn": 0.0, "governing_train": None,
+                     "governing_speed_kmh": None, "static": 0.0, "dynamic": 0.0}
+    static = {}
+    for tr in trains:
+        st = static_crawl(bridge, tr, allx)
+        static[tr.name] = st
+        for speed in v:
+            res = passage(bridge, tr, float(speed), model, opts)
+            eff = passage_effects(bridge, res, allx)
+            col = 0
+            for kind in kinds:
+                n = len(pts[kind])
+                sl = slice(col, col + n)
+                col += n
+                sign = 1.0 if kind == "midspan" else -1.0
+                m_dyn = sign * eff.moment[:, sl]
+                m_st = sign * st.moment[:, sl]
+                ratio = float(np.max(m_dyn.max(axis=0) / np.maximum(m_st.max(axis=0), 1e-12)))
+                if ratio - 1.0 > out[kind]["phi_dyn"] or out[kind]["governing_train"] is None:
+                    out[kind].update(phi_dyn=max(ratio - 1.0, 0.0), governing_train=tr.name,
+                                     governing_speed_kmh=float(speed * 3.6))
+    for kind in kinds:
+        sign = 1 if kind == "midspan" else -1
+        sl = [allx.index(x) for x in pts[kind]]
+        y_train = max(float(np.max(sign * static[t.name].moment[:, sl])) for t in trains)
+        y_lm71 = max(sign * lm71_moment(bridge, x, sign) for x in pts[kind])
+        dyn = (1.0 + out[kind]["phi_dyn"] + phi_irregularity) * y_train
+        out[kind].update(static=sign * y_train, lm71=sign * y_lm71, lm71_design=sign * phi_static * y_lm71,
+                         dynamic_design=sign * dyn, design=sign * max(phi_static * y_lm71, dyn),
+                         governs="dynamic analysis" if dyn > phi_static * y_lm71 else "Phi x LM71")
+    return out

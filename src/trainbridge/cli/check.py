@@ -124,6 +124,13 @@ def summary(result) -> str:
         lines.append(
             f"  {c.name:24s} {c.value:10.4g} {c.limit:10.4g}  {'pass' if c.passed else 'FAIL':7s}  {c.clause}"
         )
+    for kind, le in (info.get("load_effects") or {}).items():
+        if isinstance(le, dict):  # [output] forces: bending moments (EN 1991-2 6.4.6.5)
+            lines.append(
+                f"  {kind} moment: phi'_dyn {le['phi_dyn']:.4g} ({le['governing_train']} at "
+                f"{le['governing_speed_kmh']:.6g} km/h); design {le['design'] / 1e3:.6g} kN m "
+                f"= max(Phi x LM71 {le['lm71_design'] / 1e3:.6g}, (1 + phi'_dyn + phi''/2) x train "
+                f"{le['dynamic_design'] / 1e3:.6g}): {le['governs']} governs")
     for name, clause, why in info.get("not_applicable", []):
         lines.append(f"  {name:24s} {'':>10s} {'':>10s}  n/a      {clause}: {why}")
     if info.get("ignored_tables"):

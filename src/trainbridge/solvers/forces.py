@@ -293,3 +293,35 @@ def static_crawl(structure, train, points_m, step: float = 0.05) -> LoadEffects:
         cand = [_static(fm.influence.line(p, "shear", sd), x, F, on) for sd in sides]
         shear.append(max(cand, key=lambda v: np.abs(v).max()))
     return LoadEffects(pts, moment, np.column_stack(shear))
+
+
+def lm71_moment(structure, x_read: float, sign: int = 1, resolution: float = 0.05) -> float:
+    """Extreme static bending moment [N m] at ``x_read`` [m] under LM71 (alpha = 1, EN 1991-2
+    6.3.2, Fig. 6.1): the largest sagging (``sign`` +1) or most hogging (``sign`` -1, a
+    negative number) moment.
+
+    Four 250 kN loads 1.6 m apart moved every ``resolution`` [m]; 80 kN/m outside the 6.4 m
+    central zone wherever the influence line has the sign sought (6.3.2(3): where it is
+    unfavourable), integrated on the line sampled every 0.05 m or finer (trapezoidal rule).
+    """
+    from ..codes.en1991_2 import (
+        LM71_CENTRAL_HALF_WIDTH,
+        LM71_DISTRIBUTED,
+        LM71_POINT_LOAD,
+        LM71_POINT_OFFSETS,
+    )
+
+    inf = ForceModel.of(structure).influence
+    line = inf.line(float(x_read), "moment")
+    L = inf.length
+    xs = np.unique(np.concatenate([np.linspace(0.0, L, max(801, int(L / 0.05) + 1)), inf.nodes, [x_read]]))
+    part = np.maximum(sign * line(xs), 0.0)
+    offsets = np.array(LM71_POINT_OFFSETS)
+    a = LM71_CENTRAL_HALF_WIDTH
+    centres = np.arange(-a, L + a + resolution, resolution)
+    group = sign * LM71_POINT_LOAD * line(centres[:, None] + offsets[None, :]).sum(axis=1)
+    cum = np.concatenate([[0.0], np.cumsum(0.5 * (part[1:] + part[:-1]) * np.diff(xs))])
+    total = cum[-1]
+    inside = np.interp(centres + a, xs, cum) - np.interp(centres - a, xs, cum)
+    best = float(np.max(group + LM71_DISTRIBUTED * (total - inside)))
+    return sign * max(best, 0.0)
