@@ -159,3 +159,32 @@ def test_first_order_hold_on_a_non_uniform_grid():
     tc = np.concatenate([[0.0], np.sort(rng.uniform(0.0, 60.0, 3000)), [60.0]])
     qc = first_order_hold(om, z, tc, np.ones((tc.size, 3)))
     assert qc[-1] == pytest.approx(1.0 / om**2, rel=1e-6)
+
+
+def test_lm71_midspan_moment_by_hand():
+    """L = 20 m: the group centred 0.8 m off midspan (a load on it) and 80 kN/m outside the
+    6.4 m zone. With I_M(a) = a (L - x) / L left of x = 10 m (and mirrored): loads at 8.4, 10,
+    11.6, 13.2 m -> 250 kN x (4.2 + 5.0 + 4.2 + 3.4) m; distributed load outside
+    [7.6, 14.0]: 50 - 26.56 = 23.44 m^2 of the influence line. M = 4.2e6 + 1.8752e6 N m
+    (the centred group gives 4.2e6 + 1.8496e6: the offset group is worse)."""
+    from trainbridge.solvers.forces import lm71_moment
+
+    b = Bridge(20.0, 10000.0, bending_stiffness=EI, modes=1)
+    assert lm71_moment(b, 10.0) == pytest.approx(4.2e6 + 80e3 * 23.44, rel=1e-6)
+    two = ContinuousBeam([20.0, 20.0], 10000.0, EI, modes=1)
+    hog = lm71_moment(two, 20.0, -1)
+    assert hog < 0.0 and abs(hog) > 0.0
+
+
+def test_check_load_effects_slow_passage_is_static():
+    """At walking speed M_dyn / M_stat -> 1: phi'dyn of the midspan and pier moments near 0;
+    the design effect is the larger of Phi x LM71 and the train's."""
+    from trainbridge.analysis.load_effects import check_load_effects
+
+    deck = ContinuousBeam([15.0, 15.0], 10000.0, EI, damping=0.02, modes=4)
+    train = AxleTrain("two", [0.0, 3.0], [2e5, 2e5])
+    out = check_load_effects(deck, [train], np.array([2.0, 3.0]), "moving-loads", None, 1.2, 0.0)
+    for kind in ("midspan", "support"):
+        assert 0.0 <= out[kind]["phi_dyn"] < 0.02
+        assert abs(out[kind]["design"]) == pytest.approx(max(abs(out[kind]["lm71_design"]), abs(out[kind]["dynamic_design"])))
+    assert out["support"]["static"] < 0.0 < out["midspan"]["static"]
