@@ -188,3 +188,69 @@ def test_check_load_effects_slow_passage_is_static():
         assert 0.0 <= out[kind]["phi_dyn"] < 0.02
         assert abs(out[kind]["design"]) == pytest.approx(max(abs(out[kind]["lm71_design"]), abs(out[kind]["dynamic_design"])))
     assert out["support"]["static"] < 0.0 < out["midspan"]["static"]
+
+
+def _sine_mode_files(tmp_path, L, m, n_modes, rows=201, moment_rows=None):
+    x = np.linspace(0.0, L, rows)
+    k = np.arange(1, n_modes + 1) * np.pi / L
+    shapes = np.sin(np.outer(x, k))
+    xm = np.linspace(0.0, L, moment_rows or rows)
+    moments = EI * k**2 * np.sin(np.outer(xm, k))  # -EI phi'' per unit modal coordinate
+    head = "position," + ",".join(f"mode_{i + 1}" for i in range(n_modes))
+    np.savetxt(tmp_path / "modes.csv", np.column_stack([x, shapes]), delimiter=",", header=head, comments="")
+    np.savetxt(tmp_path / "moments.csv", np.column_stack([xm, moments]), delimiter=",", header=head, comments="")
+    freqs = [float(kk**2 * np.sqrt(EI / m) / (2 * np.pi)) for kk in k]
+    return freqs, [m * L / 2] * n_modes
+
+
+def test_mode_file_with_moment_file_matches_the_sine_modes(tmp_path):
+    """A mode file of the sine modes of a simple span and its modal moments EI (i pi/L)^2 sin:
+    the tabulated modal sum against the same modal sum of the exact sine modes."""
+    from trainbridge.structures.factory import bridge_from_table
+
+    L, m = 20.0, 12000.0
+    freqs, masses = _sine_mode_files(tmp_path, L, m, 3)
+    deck = bridge_from_table({"type": "modes", "file": "modes.csv", "moment_file": "moments.csv",
+                              "frequencies": freqs, "modal_masses": masses, "damping": 0.02}, tmp_path)
+    exact = Bridge(L, m, bending_stiffness=EI, damping=0.02, modes=3)
+    train = AxleTrain("p", [0.0, 3.0], [2e5, 2e5])
+    t = np.linspace(0.0, 23.0 / 40.0 + 0.2, 2001)
+    a = load_effects(deck, train, 40.0, t, [7.0])
+    b = load_effects(exact, train, 40.0, t, [7.0], method="modal")
+    assert np.abs(a.moment - b.moment).max() < 2e-3 * np.abs(b.moment).max()
+    assert np.abs(a.shear - b.shear).max() < 5e-3 * np.abs(b.shear).max()
+
+
+def test_moment_file_not_matching_the_mode_file_is_refused(tmp_path):
+    from trainbridge.errors import InputError
+    from trainbridge.structures.factory import bridge_from_table
+
+    freqs, masses = _sine_mode_files(tmp_path, 20.0, 12000.0, 3, moment_rows=101)
+    with pytest.raises(InputError) as e:
+        bridge_from_table({"type": "modes", "file": "modes.csv", "moment_file": "moments.csv",
+                           "frequencies": freqs, "modal_masses": masses, "damping": 0.02}, tmp_path)
+    assert e.value.field == "bridge.moment_file"
+
+
+@pytest.mark.parametrize("with_moments", [False, True])
+def test_run_rows_of_a_mode_file_deck(tmp_path, capsys, with_moments):
+    import json
+
+    from trainbridge.cli import main
+
+    freqs, masses = _sine_mode_files(tmp_path, 20.0, 12000.0, 2)
+    extra = 'moment_file = "moments.csv"\n' if with_moments else ""
+    (tmp_path / "c.toml").write_text(
+        '[bridge]\ntype = "modes"\nfile = "modes.csv"\n' + extra
+        + f"frequencies = {freqs}\nmodal_masses = {masses}\ndamping = 0.02\n"
+        '[train]\nname = "hslm-a1"\nmodel = "moving-loads"\n[speeds]\nvalues = [200.0]\n')
+    assert main(["run", str(tmp_path / "c.toml"), "--json"]) == 0
+    out = capsys.readouterr()
+    (row,) = json.loads(out.out)["results"]
+    keys = {"max_bending_moment", "min_bending_moment", "max_shear_force"}
+    if with_moments:
+        assert keys <= set(row) and row["max_bending_moment"] > 0.0
+        assert "moment" not in out.err
+    else:
+        assert not keys & set(row)
+        assert out.err.count("bridge.moment_file") == 1  # run says why, once

@@ -127,8 +127,10 @@ def check_load_effects(bridge, trains, speeds, model, options, phi_static,
     from ..solvers.forces import lm71_moment, static_crawl
     from .passage import passage
 
-    if unavailable(bridge, get_model(model)) is not None:
-        return None
+    from ..structures.influence import BeamInfluence
+
+    if unavailable(bridge, get_model(model)) is not None or BeamInfluence.of(bridge) is None:
+        return None  # the check's load effects need the static influence lines (LM71, crawl)
     pts = check_points(bridge)
     kinds = [k for k in ("midspan", "support") if pts[k]]
     allx = [x for k in kinds for x in pts[k]]

@@ -47,7 +47,7 @@ _SHEAR_STEP = 1e-6
 
 def unavailable_reason(structure) -> str | None:
     """Why the internal forces of ``structure`` cannot be computed (``None`` when they can)."""
-    if BeamInfluence.of(structure) is not None:
+    if BeamInfluence.of(structure) is not None or hasattr(structure, "modal_moments_at"):
         return None
     if hasattr(structure, "table") and hasattr(structure, "positions"):
         return ("modes from a file give no bending stiffness along the deck, so no bending moments "
@@ -236,11 +236,13 @@ def load_effects(structure, train, speed: float, time, points_m, contact_forces=
     """
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
-    fm = ForceModel.of(structure)
     t = np.asarray(time, float)
     pts = np.atleast_1d(np.asarray(points_m, float))
     x, F = axle_forces(t, speed, train.positions, train.loads, contact_forces, structure.length)
     q = modal_coordinates(structure, train, speed, t, x, F, contact_forces is None)
+    if BeamInfluence.of(structure) is None and hasattr(structure, "modal_moments_at"):
+        return _tabulated(structure, q[:, : structure.modes if modes is None else int(modes)], pts)
+    fm = ForceModel.of(structure)
     M = structure.modes if modes is None else int(modes)
     q = q[:, :M]
     if method == "mode-acceleration":
@@ -264,6 +266,14 @@ def load_effects(structure, train, speed: float, time, points_m, contact_forces=
     return LoadEffects(pts, moment, shear)
 
 
+def _tabulated(structure, q, pts) -> LoadEffects:
+    """Modal sums ``sum_i m_i(x) q_i`` of a deck with tabulated modal moments (no influence line)."""
+    M = q.shape[1]
+    moment = q @ structure.modal_moments_at(pts)[:, :M].T
+    shear = q @ structure.modal_shears_at(pts)[:, :M].T
+    return LoadEffects(pts, moment, shear)
+
+
 def _static(line, x, F, on) -> np.ndarray:
     """``sum_k F_k I(x_k)`` per instant of the axles on the deck."""
     out = np.zeros(x.shape[0])
@@ -278,8 +288,13 @@ def static_crawl(structure, train, points_m, step: float = 0.05) -> LoadEffects:
 
     ``time`` of the result is the distance travelled by axle 1 [m].
     """
-    fm = ForceModel.of(structure)
     pts = np.atleast_1d(np.asarray(points_m, float))
+    if BeamInfluence.of(structure) is None and hasattr(structure, "modal_moments_at"):
+        s = np.arange(0.0, train.positions[-1] + structure.length + step, step)
+        x, F = axle_forces(s, 1.0, train.positions, train.loads, None, structure.length)
+        q = modal_forcing(structure, x, F) / np.asarray(structure.omegas, float)[None, :] ** 2
+        return _tabulated(structure, q, pts)  # the static response of the file's modes
+    fm = ForceModel.of(structure)
     s = np.arange(0.0, train.positions[-1] + structure.length + step, step)
     # and every instant an axle stands on a reading point or a support (the peaks of the lines)
     marks = np.concatenate([pts, fm.influence.nodes])

@@ -12,7 +12,8 @@ Types and keys (units as in the file)::
     type = "modes"
         file (CSV: position,mode_1,...; relative to the case file),
         frequencies [Hz] and modal_masses [kg] (one per shape column),
-        damping, modes (default: every column)
+        damping, modes (default: every column), moment_file (optional, the same
+        form: modal bending moments [N m] per unit modal coordinate)
 
 Torsion (types simply-supported and continuous; all three or none)::
 
@@ -41,7 +42,7 @@ TORSION_KEYS = ("torsional_stiffness", "polar_mass_moment", "torsion_modes")
 TYPE_KEYS = {
     "simply-supported": ("span", "mass_per_length", "frequency", "bending_stiffness") + TORSION_KEYS,
     "continuous": ("spans", "mass_per_length", "bending_stiffness", "supports") + TORSION_KEYS,
-    "modes": ("file", "frequencies", "modal_masses"),
+    "modes": ("file", "frequencies", "modal_masses", "moment_file"),
 }
 
 
@@ -139,6 +140,12 @@ def bridge_params(table: dict, base_dir=None) -> dict:
             "bridge.modal_masses", table["modal_masses"], "modal masses [kg]"
         )
         p["modes"] = _modes(table.get("modes"), None)
+        if "moment_file" in table:  # modal bending moments, same form as the mode file
+            mf = table["moment_file"]
+            if not isinstance(mf, str) or not mf.strip():
+                raise InputError("bridge.moment_file", f"expected a file name, got {mf!r}")
+            mp = Path(mf)
+            p["moment_file"] = mp if mp.is_absolute() else Path(base_dir if base_dir is not None else ".") / mp
     p["damping"] = (
         _number_or_list("bridge.damping", table["damping"], "mode") if "damping" in table else None
     )
@@ -221,7 +228,13 @@ def _bending(kind: str, p: dict):
         from .modal import ModalBridge
 
         path = p.pop("file")
-        return ModalBridge.from_csv(path, **p)
+        moment_file = p.pop("moment_file", None)
+        bridge = ModalBridge.from_csv(path, **p)
+        if moment_file is not None:
+            from .modal_moments import with_moment_file
+
+            bridge = with_moment_file(bridge, moment_file)
+        return bridge
     raise InputError("bridge.type", f"must be one of {', '.join(BRIDGE_TYPES)}, got {kind!r}")
 
 
