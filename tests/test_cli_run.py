@@ -120,7 +120,7 @@ def test_history_csv_and_plot(write_case, tmp_path, capsys):
     # path keeps against finely sampled histories (test_moving_loads); measured 1.1e-4
     assert np.abs(a).max() == pytest.approx(ref["max_acceleration"], rel=2e-3)
     moment = np.array([float(r[3]) for r in rows[1:]])
-    assert moment.max() == pytest.approx(ref["max_bending_moment"], rel=1e-6)
+    assert moment.max() == pytest.approx(ref["max_bending_moment"], rel=2e-3)  # sampled vs the sweep's extrema
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 

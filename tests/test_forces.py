@@ -254,3 +254,21 @@ def test_run_rows_of_a_mode_file_deck(tmp_path, capsys, with_moments):
     else:
         assert not keys & set(row)
         assert out.err.count("bridge.moment_file") == 1  # run says why, once
+
+
+def test_sweep_extrema_match_a_finely_sampled_history():
+    """The sweep's sampling for extrema (first-order hold on a grid of 1/20 of the highest
+    period, plus the instants an axle stands on a reading point) against the closed-form
+    modal coordinates on a 20001-point grid: within 1 % (measured 0.05-0.7 %)."""
+    from trainbridge.solvers.forces import passage_extrema
+    from trainbridge.trains.library import axle_train
+
+    deck = ContinuousBeam([20.0, 20.0], 15000.0, EI, damping=0.02, modes=4)
+    tr, v = axle_train("hslm-a5"), 300 / 3.6
+    pts = [10.0, 20.0]
+    t = np.linspace(0.0, (tr.length + 40.0) / v + 1 / deck.frequencies[0], 20001)
+    fine = load_effects(deck, tr, v, t, pts)
+    fast = passage_extrema(deck, tr, v, pts)
+    assert fast.moment.max(axis=0) == pytest.approx(fine.moment.max(axis=0), rel=1e-2)
+    assert fast.moment.min(axis=0) == pytest.approx(fine.moment.min(axis=0), rel=1e-2)
+    assert np.abs(fast.shear).max(axis=0) == pytest.approx(np.abs(fine.shear).max(axis=0), rel=1e-2)

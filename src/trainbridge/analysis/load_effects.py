@@ -88,13 +88,27 @@ def add_to_rows(bridge, train, speeds, options, model, rows) -> list[dict]:
     """``rows`` (one per speed [m/s]) with the load-effect fields of each speed's passage."""
     if unavailable(bridge, model) is not None:
         return rows
-    simulate = model.load_passage("model")
     pts = reading_points(bridge, options)
     out = []
     for speed, row in zip(speeds, rows):
-        eff = passage_effects(bridge, simulate(bridge, train, float(speed), options), pts)
-        out.append({**row, **eff.row_fields()})
+        out.append({**row, **speed_effects(bridge, train, float(speed), model, options, pts).row_fields()})
     return out
+
+
+def speed_effects(bridge, train, speed, model, options, points_m):
+    """Load effects at ``points_m`` [m] of one passage, for their extrema: constant loads by
+    :func:`~trainbridge.solvers.forces.passage_extrema` (no history built), else from the
+    model's passage and its contact forces."""
+    from ..options import AnalysisOptions
+    from ..structures.influence import BeamInfluence
+
+    if model.constant_loads and isinstance(train, AxleTrain) and BeamInfluence.of(bridge) is not None:
+        from ..solvers.forces import passage_extrema
+
+        return passage_extrema(bridge, train, speed, points_m)
+    simulate = model.load_passage("model")
+    opts = dataclasses.replace(options or AnalysisOptions(), forces=False)
+    return passage_effects(bridge, simulate(bridge, train, speed, opts), points_m)
 
 
 LOAD_EFFECT_STEP_KMH = 5.0
@@ -125,7 +139,6 @@ def check_load_effects(bridge, trains, speeds, model, options, phi_static,
     """
     from ..models import get_model
     from ..solvers.forces import lm71_moment, static_crawl
-    from .passage import passage
 
     from ..structures.influence import BeamInfluence
 
@@ -148,8 +161,7 @@ def check_load_effects(bridge, trains, speeds, model, options, phi_static,
         st = static_crawl(bridge, tr, allx)
         static[tr.name] = st
         for speed in v:
-            res = passage(bridge, tr, float(speed), model, opts)
-            eff = passage_effects(bridge, res, allx)
+            eff = speed_effects(bridge, tr, float(speed), get_model(model), opts, allx)
             col = 0
             for kind in kinds:
                 n = len(pts[kind])

@@ -340,3 +340,48 @@ def lm71_moment(structure, x_read: float, sign: int = 1, resolution: float = 0.0
     inside = np.interp(centres + a, xs, cum) - np.interp(centres - a, xs, cum)
     best = float(np.max(group + LM71_DISTRIBUTED * (total - inside)))
     return sign * max(best, 0.0)
+
+
+def passage_extrema(structure, train, speed: float, points_m, samples_per_period: int = 20) -> LoadEffects:
+    """The moments and shears at ``points_m`` of a passage of constant axle loads, sampled for
+    their extrema only (sweeps): a uniform grid of ``1/samples_per_period`` of the highest
+    mode's period (modal coordinates by first-order hold) from the entry of axle 1 to one
+    fundamental period after the exit of the last axle, plus every instant an axle stands on
+    a reading point or a support (just before and after it, where the static part peaks and
+    the shear jumps), where the modal part is interpolated linearly.
+
+    The result's rows are the grid instants followed by the extra ones (unordered in time).
+    """
+    fm = ForceModel.of(structure)
+    pts = np.atleast_1d(np.asarray(points_m, float))
+    L = float(structure.length)
+    om = np.asarray(structure.omegas, float)
+    periods = 2.0 * np.pi / om
+    t_end = (float(train.positions[-1]) + L) / speed + float(periods[0])
+    dt = float(periods.min()) / samples_per_period
+    t = np.linspace(0.0, t_end, int(np.ceil(t_end / dt)) + 1)
+    x, F = axle_forces(t, speed, train.positions, train.loads, None, L)
+    f = modal_forcing(structure, x, F)
+    q = first_order_hold(om, structure.dampings, t, f) - f / om[None, :] ** 2  # dynamic part
+    marks = np.unique(np.concatenate([pts, fm.influence.nodes]))
+    eps = 1e-7 * L / speed
+    te = ((marks[:, None] + np.asarray(train.positions, float)[None, :]) / speed).ravel()
+    te = np.concatenate([te - eps, te + eps])
+    te = te[(te > 0.0) & (te < t_end)]
+    qe = np.column_stack([np.interp(te, t, q[:, i]) for i in range(om.size)])
+    xe, Fe = axle_forces(te, speed, train.positions, train.loads, None, L)
+    tt_x = np.concatenate([x, xe])
+    tt_F = np.concatenate([F, Fe])
+    qq = np.concatenate([q, qe])
+    on = tt_F != 0.0
+    moment = np.zeros((qq.shape[0], pts.size))
+    shear = np.zeros_like(moment)
+    for j, p in enumerate(pts):
+        moment[:, j] = qq @ fm.modal_moments(np.array(p), -1) + _static(fm.influence.line(p, "moment"), tt_x, tt_F, on)
+        sides = (-1, 1) if np.isin(p, fm.influence.nodes[1:-1]) else ((1,) if p <= 0.0 else (-1,))
+        best = None
+        for side in sides:
+            v = qq @ fm.modal_shears(np.array(p), side) + _static(fm.influence.line(p, "shear", side), tt_x, tt_F, on)
+            best = v if best is None or np.abs(v).max() > np.abs(best).max() else best
+        shear[:, j] = best
+    return LoadEffects(pts, moment, shear)
