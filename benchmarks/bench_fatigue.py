@@ -9,7 +9,8 @@ Measures, in the same process, after a warm-up passage (numba compilation, impor
    (passage + mode-acceleration moment history + static crawl + two rainflow counts);
 2. a plain travelling-loads passage of the same trains at the same speeds
    (:func:`trainbridge.passage`, no load effects): the baseline per passage.
-Prints the ratio and the damage numbers.
+Prints wall and CPU (process) time (the CPU time is the steadier on a shared machine),
+their ratios and the damage numbers.
 """
 
 from __future__ import annotations
@@ -31,20 +32,21 @@ def main() -> None:
     passage(deck, "fatigue-1", 200 / 3.6, "moving-loads", opts)  # warm-up
     fatigue(deck, FatigueSpec(traffic[:1], 100.0, 0.08, 71.0), "moving-loads", opts)
 
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     for t in traffic:
         passage(deck, t.train, t.speed_kmh / 3.6, "moving-loads", opts)
-    plain = time.perf_counter() - t0
+    plain, plain_cpu = time.perf_counter() - t0, time.process_time() - c0
 
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     res = fatigue(deck, spec, "moving-loads", opts)
-    whole = time.perf_counter() - t0
+    whole, whole_cpu = time.perf_counter() - t0, time.process_time() - c0
 
     n = len(traffic)
     print(f"deck 25 m, n0 = {deck.first_frequency:.3f} Hz, 3 modes; {n} train types once")
-    print(f"plain moving-load passage: {1e3 * plain / n:8.1f} ms per passage ({plain:.2f} s)")
-    print(f"fatigue verification:      {1e3 * whole / n:8.1f} ms per passage ({whole:.2f} s)  "
-          f"ratio {whole / plain:.2f}")
+    print(f"plain moving-load passage: {1e3 * plain / n:8.1f} ms per passage wall, "
+          f"{1e3 * plain_cpu / n:8.1f} ms CPU")
+    print(f"fatigue verification:      {1e3 * whole / n:8.1f} ms per passage wall, "
+          f"{1e3 * whole_cpu / n:8.1f} ms CPU; ratio {whole / plain:.2f} wall, {whole_cpu / plain_cpu:.2f} CPU")
     print(f"damage over 100 years at 1 train/day of each type: {res.damage:.4e}; "
           f"static route {res.lambda_method['damage']:.4e}; governing {res.governing_train}")
     for t in res.trains:
