@@ -138,6 +138,7 @@ def test_fatigue_command_json_adds_up(tmp_path):
     (lambda s: s.replace("per_day = 20", "per_day = -2"), "fatigue.traffic[1].per_day"),
     (lambda s: s + '[speeds]\nvalues = [200.0]\n', "speeds"),
     (lambda s: s + '[train]\nname = "eurostar"\n', "train.name"),
+    (lambda s: s + '[train]\nmodel = "sim"\n', "fatigue.traffic[0].train"),  # no suspension data
 ])
 def test_fatigue_command_refuses_bad_cases_in_one_line(tmp_path, edit, field):
     out = _run(tmp_path, edit(CASE).replace("SECTION", "0.08"))

@@ -267,16 +267,30 @@ def fatigue(bridge, spec: FatigueSpec, model: str = "moving-loads", options=None
     from .passage import passage
     from ..models import get_model
 
+    from ..trains.resolve import resolve_train
+
     opts = options or AnalysisOptions()
-    why = unavailable(bridge, get_model(model))
+    m = get_model(model, "train.model")
+    why = unavailable(bridge, m)
     if why is not None:
         raise InputError("bridge", f"no bending moments for the fatigue verification: {why}")
+    from ..structures.influence import BeamInfluence
+
+    if BeamInfluence.of(bridge) is None:
+        raise InputError("bridge", "the fatigue verification needs a simply supported or continuous deck "
+                         "(the static route crawls the trains over its influence line)")
+    trains = []
+    for i, t in enumerate(spec.traffic):  # every train in the model's form before any passage
+        try:
+            trains.append(resolve_train(t.train, m.train_kind))
+        except InputError as exc:
+            raise InputError(f"fatigue.traffic[{i}].train", f"{t.train} with model {m.name}: {exc.reason}") from None
     x = float(opts.position) * float(bridge.length)
     W = spec.section_modulus
     rows = []
-    for t in spec.traffic:
+    for t, tr in zip(spec.traffic, trains):
         v = t.speed_kmh / 3.6
-        res = passage(bridge, t.train, v, model, opts)
+        res = passage(bridge, tr, v, model, opts)
         m = passage_effects(bridge, res, [x]).moment[:, 0]
         sigma = m / W / 1e6  # N/mm^2
         S, n = rainflow(sigma)

@@ -26,7 +26,8 @@ def add_arguments(parser) -> None:
 
 
 def load_fatigue_case(path):
-    """``(case, spec)`` of a fatigue case file: the deck and options, and the ``[fatigue]`` table."""
+    """``(case, spec, model)`` of a fatigue case file: the deck and options, the ``[fatigue]``
+    table and the model of ``[train] model`` (default ``moving-loads``)."""
     from pathlib import Path
 
     from ..analysis.fatigue import fatigue_spec_from_table
@@ -57,8 +58,13 @@ def load_fatigue_case(path):
         raise InputError("bridge.damping", "missing (the passages of a fatigue case need it)")
     if isinstance(data.get("output"), dict) and "positions" in data["output"]:
         raise InputError("output.positions", "a fatigue case reads one point: give [output] position")
+    model = "moving-loads"
+    if train is not None:
+        from ..trains.resolve import canonical_model
+
+        model = canonical_model(data.pop("train").get("model", "moving-loads"), "train.model")
     case = parse_case(data, p.parent, command="check", path=p)
-    return case, spec
+    return case, spec, model
 
 
 def execute(args) -> int:
@@ -69,8 +75,8 @@ def execute(args) -> int:
         from ..io.paths import output_file
 
         output_file(args.report, "--report")
-    case, spec = load_fatigue_case(args.case)
-    result = fatigue(case.bridge, spec, case.model, case.options)
+    case, spec, model = load_fatigue_case(args.case)
+    result = fatigue(case.bridge, spec, model, case.options)
     if not args.json:
         for note in case.notes:
             print(f"trainbridge: note: {note}", file=sys.stderr)
