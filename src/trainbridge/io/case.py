@@ -22,7 +22,9 @@ Tables and keys (units as in the file; speeds in km/h, converted once to m/s)::
     [speeds]    values = [...]  or  start, stop, step (stop included) [km/h]
     [output]    position (fraction of the bridge length, default 0.5) or positions = [...]
                 (maxima over them, rows gain the positions where they occur);
-                eccentricity [m] (line where w and w'' are read; default the train's)
+                eccentricity [m] (line where w and w'' are read; default the train's);
+                forces (bool: bending moments and shear forces in the rows; default
+                on in `run` wherever they exist, off in `check`)
     [analysis]  kinematics ("paper" | "exact"), time_step [s], contact
                 ("permanent" | "unilateral"), hertz_constant [N/m^1.5],
                 contact_filter_hz [Hz]
