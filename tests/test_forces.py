@@ -272,3 +272,20 @@ def test_sweep_extrema_match_a_finely_sampled_history():
     assert fast.moment.max(axis=0) == pytest.approx(fine.moment.max(axis=0), rel=1e-2)
     assert fast.moment.min(axis=0) == pytest.approx(fine.moment.min(axis=0), rel=1e-2)
     assert np.abs(fast.shear).max(axis=0) == pytest.approx(np.abs(fine.shear).max(axis=0), rel=1e-2)
+
+
+def test_check_reports_the_moment_factor_beside_the_deflections():
+    """One simply supported span dominated by its first mode: phi'dyn of the midspan moment
+    close to the deflection's (both follow the first mode at resonance; measured 1.813 against
+    1.753 for HSLM-A3 at 199 km/h); the design effect is the larger of the two routes."""
+    from trainbridge.analysis.check import check
+    from trainbridge.options import AnalysisOptions
+
+    deck = Bridge(20.0, 15000.0, bending_stiffness=EI, damping=0.01, modes=3)
+    res = check(bridge=deck, line_speed=200 / 3.6, deck="steel-composite", track="ballasted",
+                options=AnalysisOptions(forces=True), trains=("hslm-a3",), history=False,
+                speed_step_kmh=5.0)
+    le = res.info["load_effects"]
+    assert "support" not in le and le["midspan"]["positions"] == [10.0]
+    assert le["midspan"]["phi_dyn"] == pytest.approx(res.phi_dyn, abs=0.15)
+    assert le["midspan"]["design"] == pytest.approx(max(le["midspan"]["lm71_design"], le["midspan"]["dynamic_design"]))

@@ -148,14 +148,14 @@ def check_load_effects(bridge, trains, speeds, model, options, phi_static,
     kinds = [k for k in ("midspan", "support") if pts[k]]
     allx = [x for k in kinds for x in pts[k]]
     v = np.asarray(speeds, float)
-    dv_kmh = 3.6 * float(np.min(np.diff(v))) if v.size > 1 else step_kmh
+    dv_kmh = 3.6 * float(np.median(np.diff(v))) if v.size > 1 else step_kmh  # the last step may be short
     every = max(1, int(round(step_kmh / dv_kmh)))
     v = np.unique(np.concatenate([v[::every], v[-1:]]))
     opts = dataclasses.replace(options, forces=False) if options is not None else None
-    out = {"step_kmh": float(3.6 * (v[1] - v[0])) if v.size > 1 else None, "speeds": int(v.size)}
+    out = {"step_kmh": float(3.6 * np.median(np.diff(v))) if v.size > 1 else None, "speeds": int(v.size)}
     for kind in kinds:
         out[kind] = {"positions": pts[kind], "phi_dyn": 0.0, "governing_train": None,
-                     "governing_speed_kmh": None, "static": 0.0, "dynamic": 0.0}
+                     "governing_speed_kmh": None, "static": 0.0}
     static = {}
     for tr in trains:
         st = static_crawl(bridge, tr, allx)
