@@ -111,7 +111,7 @@ def _run(tmp_path, text, *args):
     p = tmp_path / "case.toml"
     p.write_text(text)
     return subprocess.run([sys.executable, "-m", "trainbridge", "fatigue", str(p), *args],
-                          capture_output=True, text=True, env={"PYTHONPATH": SRC, "PATH": "/usr/bin:/bin"})
+                          capture_output=True, text=True, check=False, env={"PYTHONPATH": SRC, "PATH": "/usr/bin:/bin"})
 
 
 def test_fatigue_command_json_adds_up(tmp_path):

@@ -30,7 +30,7 @@ def test_fatigue_train_totals_match_pacril(n):
     assert t.n_axles == AXLES[n - 1]
     assert t.total_load == pytest.approx(PACRIL_WEIGHTS_T[n - 1] * 10e3, rel=1e-12)  # 10 kN per tonne
     assert F.speed_kmh(f"fatigue-{n}") == PACRIL_SPEEDS[n - 1]
-    pos, _, over_buffers = F.layout(f"fatigue-{n}")
+    _, _, over_buffers = F.layout(f"fatigue-{n}")
     assert over_buffers == pytest.approx(PACRIL_LENGTHS[n - 1], abs=1e-9)
     # first to last axle = length over buffers minus the two end overhangs
     veh = F.FATIGUE_TRAINS[n][2]

@@ -5,8 +5,8 @@ beam integrated in time here (Newmark, all its modes)."""
 import numpy as np
 import pytest
 import scipy.linalg
-
 from _fe_beam import FEBeam
+
 from trainbridge.bridge import Bridge
 from trainbridge.solvers.forces import load_effects, static_crawl
 from trainbridge.structures.continuous import ContinuousBeam
@@ -69,7 +69,7 @@ def _single_axle_history(bridge, method, modes, speed=50.0, point=None):
 
 def test_mode_acceleration_with_3_modes_matches_modal_sum_with_100_away_from_loads():
     b = Bridge(20.0, 12000.0, bending_stiffness=EI, damping=0.02, modes=100)
-    t, x, m3 = _single_axle_history(b, "mode-acceleration", 3)
+    _, x, m3 = _single_axle_history(b, "mode-acceleration", 3)
     _, _, m100 = _single_axle_history(b, "modal", 100)
     _, _, plain3 = _single_axle_history(b, "modal", 3)
     _, _, ma100 = _single_axle_history(b, "mode-acceleration", 100)

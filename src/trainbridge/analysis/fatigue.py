@@ -260,14 +260,13 @@ def annex_d_factor(bridge, speed: float) -> float:
 
 def fatigue(bridge, spec: FatigueSpec, model: str = "moving-loads", options=None) -> FatigueResult:
     """Fatigue verification of the bending stress at the reading point of ``options``."""
+    from ..models import get_model
     from ..options import AnalysisOptions
     from ..solvers.forces import static_crawl
     from ..trains.library import axle_train
+    from ..trains.resolve import resolve_train
     from .load_effects import passage_effects, unavailable
     from .passage import passage
-    from ..models import get_model
-
-    from ..trains.resolve import resolve_train
 
     opts = options or AnalysisOptions()
     m = get_model(model, "train.model")

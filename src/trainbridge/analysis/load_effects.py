@@ -139,7 +139,6 @@ def check_load_effects(bridge, trains, speeds, model, options, phi_static,
     """
     from ..models import get_model
     from ..solvers.forces import lm71_moment, static_crawl
-
     from ..structures.influence import BeamInfluence
 
     if unavailable(bridge, get_model(model)) is not None or BeamInfluence.of(bridge) is None:
@@ -149,7 +148,7 @@ def check_load_effects(bridge, trains, speeds, model, options, phi_static,
     allx = [x for k in kinds for x in pts[k]]
     v = np.asarray(speeds, float)
     dv_kmh = 3.6 * float(np.median(np.diff(v))) if v.size > 1 else step_kmh  # the last step may be short
-    every = max(1, int(round(step_kmh / dv_kmh)))
+    every = max(1, round(step_kmh / dv_kmh))
     v = np.unique(np.concatenate([v[::every], v[-1:]]))
     opts = dataclasses.replace(options, forces=False) if options is not None else None
     out = {"step_kmh": float(3.6 * np.median(np.diff(v))) if v.size > 1 else None, "speeds": int(v.size)}

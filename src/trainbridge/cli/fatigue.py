@@ -96,19 +96,19 @@ def summary(result) -> str:
     s = result.spec
     lam = result.lambda_method
     lines = [
-        f"Fatigue of the bending stress at x = {result.position_m:.3f} m ({result.model}), "
-        f"W = {s.section_modulus:g} m3, detail category {s.detail_category:g} N/mm2 (EN 1993-1-9)",
+        (f"Fatigue of the bending stress at x = {result.position_m:.3f} m ({result.model}), "
+         f"W = {s.section_modulus:g} m3, detail category {s.detail_category:g} N/mm2 (EN 1993-1-9)"),
         f"{'train':<10} {'km/h':>6} {'per day':>8} {'max range [N/mm2]':>18} {'damage/passage':>15}",
     ]
     for t in result.trains:
         lines.append(f"{t.name:<10} {t.speed_kmh:>6.0f} {t.per_day:>8g} {t.max_stress_range:>18.3f} "
                      f"{t.damage_per_passage:>15.4e}")
     lines += [
-        f"damage per year {result.damage_per_year:.4e}; over {s.design_life_years:g} years "
-        f"{result.damage:.4e} ({'OK' if result.damage <= 1.0 else 'EXCEEDS 1'})",
-        f"equivalent stress range at 2e6 cycles {result.equivalent_stress_range:.3f} N/mm2; "
-        f"governing train {result.governing_train}",
-        f"static route (crawl x Annex D factor): damage {lam['damage']:.4e}, "
-        f"equivalent range {lam['equivalent_stress_range']:.3f} N/mm2",
+        (f"damage per year {result.damage_per_year:.4e}; over {s.design_life_years:g} years "
+         f"{result.damage:.4e} ({'OK' if result.damage <= 1.0 else 'EXCEEDS 1'})"),
+        (f"equivalent stress range at 2e6 cycles {result.equivalent_stress_range:.3f} N/mm2; "
+         f"governing train {result.governing_train}"),
+        (f"static route (crawl x Annex D factor): damage {lam['damage']:.4e}, "
+         f"equivalent range {lam['equivalent_stress_range']:.3f} N/mm2"),
     ]
     return "\n".join(lines) + "\n"

@@ -25,8 +25,8 @@ def render_fatigue_report(result) -> str:
         "<title>trainbridge fatigue verification</title>",
         f"<style>{_CSS}</style></head><body>",
         "<h1>Fatigue of the bending stress (EN 1993-1-9, rainflow, Palmgren-Miner)</h1>",
-        f"<p class='verdict {'pass' if ok else 'fail'}'>D = {result.damage:.4g} "
-        f"{'&le; 1' if ok else '&gt; 1'}</p><h2>Inputs</h2><table>",
+        (f"<p class='verdict {'pass' if ok else 'fail'}'>D = {result.damage:.4g} "
+         f"{'&le; 1' if ok else '&gt; 1'}</p><h2>Inputs</h2><table>"),
     ]
     for k, v in (("reading point x [m]", result.position_m), ("model", result.model),
                  ("section modulus W [m3]", s.section_modulus),

@@ -64,7 +64,7 @@ class ForceModel:
     influence: BeamInfluence
 
     @classmethod
-    def of(cls, structure) -> "ForceModel":
+    def of(cls, structure) -> ForceModel:
         inf = BeamInfluence.of(structure)
         if inf is None:
             raise ValueError(unavailable_reason(structure))

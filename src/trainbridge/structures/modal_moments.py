@@ -48,7 +48,7 @@ class ModalBridgeWithMoments(ModalBridge):
         """The modal moments as given [N m], shape ``(n, K)``."""
         return self._moment_table
 
-    def replace(self, **changes) -> "ModalBridgeWithMoments":
+    def replace(self, **changes) -> ModalBridgeWithMoments:
         return ModalBridgeWithMoments(super().replace(**changes), self._moment_table)
 
     def modal_moments_at(self, x) -> np.ndarray:
