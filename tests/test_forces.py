@@ -289,3 +289,23 @@ def test_check_reports_the_moment_factor_beside_the_deflections():
     assert "support" not in le and le["midspan"]["positions"] == [10.0]
     assert le["midspan"]["phi_dyn"] == pytest.approx(res.phi_dyn, abs=0.15)
     assert le["midspan"]["design"] == pytest.approx(max(le["midspan"]["lm71_design"], le["midspan"]["dynamic_design"]))
+
+
+@pytest.mark.parametrize("output, model, present, note", [
+    ("forces = false\n", "moving-loads", False, False),   # turned off: absent, nothing said
+    ("", "der", False, False),                             # envelope model, not asked: silent
+    ("forces = true\n", "der", False, True),               # asked and impossible: said once
+])
+def test_run_forces_switch(tmp_path, capsys, output, model, present, note):
+    import json
+
+    from trainbridge.cli import main
+
+    (tmp_path / "c.toml").write_text(
+        "[bridge]\nspan = 20.0\nmass_per_length = 15000.0\nfrequency = 5.0\ndamping = 0.01\n"
+        f'[train]\nname = "hslm-a1"\nmodel = "{model}"\n[speeds]\nvalues = [200.0]\n[output]\n{output}')
+    assert main(["run", str(tmp_path / "c.toml"), "--json"]) == 0
+    out = capsys.readouterr()
+    (row,) = json.loads(out.out)["results"]
+    assert ("max_bending_moment" in row) == present
+    assert out.err.count("no bending moments") == (1 if note else 0)
