@@ -33,16 +33,6 @@ def unavailable(bridge, model) -> str | None:
     return unavailable_reason(bridge)
 
 
-def run_default(bridge, model, options, output_table, second=None):
-    """``options`` of a ``trainbridge run`` case with ``forces`` on where the load effects
-    exist, unless ``[output] forces`` is given (then as given)."""
-    if isinstance(output_table, dict) and "forces" in output_table:
-        return options
-    if bridge is None or second is not None or unavailable(bridge, model) is not None:
-        return options
-    return dataclasses.replace(options, forces=True)
-
-
 def note(case, model) -> str | None:
     """The one line of ``run`` about missing load effects: asked for and impossible, or a
     deck from a mode file (whose moments need ``bridge.moment_file``); else ``None``."""

@@ -475,10 +475,7 @@ def parse_case(data: dict, base_dir=None, command: str = "run", path=None) -> Ca
     second = _second_train(tt, base, model, params)
     _check_outputs_for_model(model, params, options, data.get("output"), second)
     if command == "run":  # bending moments and shear forces wherever they exist
-        from ..analysis.load_effects import run_default
-        from ..models import get_model
-
-        options = run_default(bridge, get_model(model), options, data.get("output"), second)
+        options = _forces_by_default(bridge, model, options, data.get("output"), second)
     return Case(
         path=Path(path) if path is not None else None,
         bridge=bridge,
@@ -496,6 +493,23 @@ def parse_case(data: dict, base_dir=None, command: str = "run", path=None) -> Ca
         notes=tuple(notes),
         second=second,
     )
+
+
+def _forces_by_default(bridge, model: str, options, output, second):
+    """``trainbridge run``: ``[output] forces`` on where the load effects exist (a beam deck,
+    a model with time histories, one train), unless the case gives it."""
+    import dataclasses
+
+    from ..models import get_model
+    from ..solvers.forces import unavailable_reason
+
+    if isinstance(output, dict) and "forces" in output:
+        return options
+    if bridge is None or second is not None or not get_model(model).histories:
+        return options
+    if unavailable_reason(bridge) is not None:
+        return options
+    return dataclasses.replace(options, forces=True)
 
 
 def _second_train(t: dict | None, base_dir: Path, model: str, params: dict):
