@@ -287,8 +287,16 @@ def fatigue(bridge, spec: FatigueSpec, model: str = "moving-loads", options=None
     x = float(opts.position) * float(bridge.length)
     W = spec.section_modulus
     rows = []
-    for t, tr in zip(spec.traffic, trains):
-        v = t.speed_kmh / 3.6
+    from ..trains.library import speed_kmh as own_speed
+
+    speeds = []
+    for i, t in enumerate(spec.traffic):  # None: the type's own speed (EN 1991-2 Annex D)
+        kmh = t.speed_kmh if t.speed_kmh is not None else own_speed(t.train)
+        if kmh is None:
+            raise InputError(f"fatigue.traffic[{i}].speed_kmh", f"missing: {t.train} has no speed of its own")
+        speeds.append(float(kmh))
+    for t, tr, kmh in zip(spec.traffic, trains, speeds):
+        v = kmh / 3.6
         res = passage(bridge, tr, v, model, opts)
         m = passage_effects(bridge, res, [x]).moment[:, 0]
         sigma = m / W / 1e6  # N/mm^2
@@ -297,7 +305,7 @@ def fatigue(bridge, spec: FatigueSpec, model: str = "moving-loads", options=None
         ms = static_crawl(bridge, axle_train(t.train), [x]).moment[:, 0]
         phi = annex_d_factor(bridge, v)
         Ss, ns = rainflow(ms * phi / W / 1e6)
-        rows.append(TrainFatigue(t.train, t.speed_kmh, t.per_day, d, float(S.max()) if S.size else 0.0,
+        rows.append(TrainFatigue(t.train, kmh, t.per_day, d, float(S.max()) if S.size else 0.0,
                                  miner_damage(Ss, ns, spec.detail_category), phi, sigma, res.time))
     per_year, life, de2 = _totals(spec, [r.damage_per_passage for r in rows])
     s_year, s_life, s_de2 = _totals(spec, [r.static_damage_per_passage for r in rows])

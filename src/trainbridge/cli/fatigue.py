@@ -35,6 +35,11 @@ def load_fatigue_case(path):
     from ..inputfiles import read_toml
     from ..io.case import parse_case
 
+    from ..io import case as case_module
+
+    if "fatigue" in getattr(case_module, "COMMANDS", ()):  # the case reader knows [fatigue] itself
+        case = case_module.load_case(path, command="fatigue")
+        return case, case.fatigue, case.model
     p = Path(path)
     data = dict(read_toml(p, p.name))
     if "fatigue" not in data:
