@@ -33,9 +33,8 @@ def load_fatigue_case(path):
     from ..analysis.fatigue import fatigue_spec_from_table
     from ..errors import InputError
     from ..inputfiles import read_toml
-    from ..io.case import parse_case
-
     from ..io import case as case_module
+    from ..io.case import parse_case
 
     if "fatigue" in getattr(case_module, "COMMANDS", ()):  # the case reader knows [fatigue] itself
         case = case_module.load_case(path, command="fatigue")
