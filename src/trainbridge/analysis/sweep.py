@@ -115,6 +115,10 @@ def sweep(
             part = fn(bridge, tr, v, opts, cb)
             if len(part) != v.size:
                 raise RuntimeError(f"model {m.name!r} returned {len(part)} rows for {v.size} speeds")
+            if opts.forces:  # bending moments and shear forces from each speed's passage
+                from .load_effects import add_to_rows
+
+                part = add_to_rows(bridge, tr, v, opts, m, part)
             rows += [as_row(r, s) for r, s in zip(part, v)]
             if bar is not None:
                 bar.set(offset + v.size)
@@ -195,4 +199,9 @@ def case_notes(case, history: bool = False) -> list[str]:
             f"{' and '.join(contact_keys)} {verb} no effect with permanent contact "
             '(used with analysis.contact = "unilateral")'
         )
+    from .load_effects import note as forces_note
+
+    line = forces_note(case, m)
+    if line:
+        notes.append(line)
     return notes

@@ -293,6 +293,8 @@ def parse_case(data: dict, base_dir=None, command: str = "run", path=None) -> Ca
     options = _options(cf, data.get("track"), base)
     second = _second_train(tt, base, model, params)
     _check_outputs_for_model(model, params, options, second)
+    if command == "run":  # bending moments and shear forces wherever they exist
+        options = _forces_by_default(bridge, model, options, cf.output, second)
     return Case(
         path=Path(path) if path is not None else None,
         bridge=bridge,
@@ -311,6 +313,22 @@ def parse_case(data: dict, base_dir=None, command: str = "run", path=None) -> Ca
         second=second,
         fatigue=_fatigue(cf.fatigue),
     )
+
+
+def _forces_by_default(bridge, model: str, options, output, second):
+    """``trainbridge run``: ``[output] forces`` on where the load effects exist (a beam deck,
+    a model with time histories, one train), unless the case gives it."""
+    import dataclasses
+
+    from ..solvers.forces import unavailable_reason
+
+    if output is not None and output.forces is not None:
+        return options
+    if bridge is None or second is not None or not get_model(model).histories:
+        return options
+    if unavailable_reason(bridge) is not None:
+        return options
+    return dataclasses.replace(options, forces=True)
 
 
 def _tables_for(cf: CaseFile, command: str) -> None:

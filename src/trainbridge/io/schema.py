@@ -190,6 +190,8 @@ class Output(Table):
                        "length", ge=0.0, le=1.0) | None = None
     eccentricity: number("line where displacement and acceleration are read (default the "
                          "train's)", "m") | None = None
+    forces: flag("bending moments and shear forces at the reading point in the rows (default: "
+                 "on in `trainbridge run` wherever they exist, off in `trainbridge check`)") | None = None
 
     @model_validator(mode="before")
     @classmethod

@@ -191,9 +191,6 @@ class Modes(BridgeKeys):
     def structure_keys(cls, params: dict) -> dict:
         p = dict(params)
         p["path"] = p.pop("file")
-        if p.pop("moment_file", None) is not None:
-            raise InputError("bridge.moment_file", "bending moments of a modes bridge are not "
-                             "computed by this version of trainbridge (remove the key)")
         return p
 
 
@@ -243,7 +240,7 @@ _TYPES = {
                    "one span on two pinned supports, sine modes"),
         BridgeType("continuous", Continuous, "trainbridge.structures.continuous:ContinuousBeam",
                    "a beam over several spans, exact Euler-Bernoulli modes"),
-        BridgeType("modes", Modes, "trainbridge.structures.modal:ModalBridge.from_csv",
+        BridgeType("modes", Modes, "trainbridge.structures.modal_moments:modal_bridge_from_files",
                    "mode shapes from a file (finite-element export)"),
     )
 }
