@@ -34,12 +34,14 @@ def test_supports_take_a_spring_stiffness():
                                    "mass_per_length": 1e4, "bending_stiffness": 1e10,
                                    "supports": ["pinned", 1.2e9, " Fixed "], "damping": 0.02}})
     assert cf.bridge.supports == ("pinned", 1.2e9, "fixed")
-    for bad in (["pinned", -1.0, "pinned"], ["pinned", "free", "pinned"], ["pinned", True, "x"]):
+    for bad, field in ((["pinned", -1.0, "pinned"], "bridge.supports[1]"),
+                       (["pinned", "free", "pinned"], "bridge.supports[1]"),
+                       (["pinned", True, "x"], "bridge.supports")):
         with pytest.raises(InputError) as e:
             validate_case({"bridge": {"type": "continuous", "spans": [20.0, 20.0],
                                       "mass_per_length": 1e4, "bending_stiffness": 1e10,
                                       "supports": bad}})
-        assert e.value.field == "bridge.supports"
+        assert e.value.field == field
 
 
 def test_per_span_lists_on_every_bridge_type():
