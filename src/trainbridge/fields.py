@@ -229,8 +229,8 @@ def dotted(loc) -> str:
 def input_error(exc: ValidationError, order=(), skip=(), hint=None, prefix=()) -> InputError:
     """The first error of a validation as an InputError naming the key as in the file.
 
-    ``order``: table names, reported in that order (unknown keys of a table
-    before its other errors); ``skip``: the tags of a union of tables (a
+    ``order``: table names, reported in that order (in a table its unknown keys, then
+    its missing keys, then the other errors); ``skip``: the tags of a union of tables (a
     location part right after the table's name that is no key); ``hint(kind, loc)``: a suffix for an unknown
     (``"extra_forbidden"``) or a ``"missing"`` key; ``prefix``: the location of the
     validated table in the file. An InputError raised by a table's own rule is
@@ -240,8 +240,8 @@ def input_error(exc: ValidationError, order=(), skip=(), hint=None, prefix=()) -
     def rank(err):
         loc = err["loc"]
         first = loc[0] if loc else ""
-        return (order.index(first) if first in order else len(order),
-                0 if err["type"] == "extra_forbidden" else 1)
+        kind = {"extra_forbidden": 0, "missing": 1}.get(err["type"], 2)
+        return (order.index(first) if first in order else len(order), kind)
 
     err = min(exc.errors(include_url=False), key=rank)
     error = (err.get("ctx") or {}).get("error")
