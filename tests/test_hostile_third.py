@@ -305,6 +305,7 @@ def test_second_train_cost_refusal_names_the_second_train(write_case):
 def test_warnings_before_a_refusal_are_not_printed(write_case, monkeypatch):
     """The one line is the only line, whatever numpy said on the way (a command that runs
     still shows its warnings)."""
+    import sys
     import warnings
 
     import trainbridge.cli.run as run_cli
@@ -315,7 +316,12 @@ def test_warnings_before_a_refusal_are_not_printed(write_case, monkeypatch):
         raise InputError("bridge.span", "refused after a warning")
 
     monkeypatch.setattr(run_cli, "execute", execute)
-    refused("bridge.span", "run", simple(write_case))
+    path = simple(write_case)
+    with warnings.catch_warnings():  # shown on stderr as outside pytest (which records them)
+        warnings.simplefilter("always")
+        warnings.showwarning = lambda msg, cat, fn, ln, file=None, line=None: sys.stderr.write(
+            warnings.formatwarning(msg, cat, fn, ln, line))
+        refused("bridge.span", "run", path)
 
 
 def test_study_run_on_a_database_of_another_program(write_case, tmp_path):
