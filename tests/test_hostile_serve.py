@@ -82,8 +82,11 @@ def test_validate_stops_when_its_client_leaves(tmp_path):
 def test_serve_stops_on_sigterm_while_a_job_runs(tmp_path):
     server = Server(tmp_path / "data")
     try:
+        # one long passage (cancel is looked at between passages only): SIM, a fine step
         case = ("[bridge]\nspan = 25.0\nmass_per_length = 22000.0\nfrequency = 6.0\ndamping = 0.01\n"
-                '[train]\nname = "hslm-a"\n[speeds]\nstart = 100.0\nstop = 420.0\nstep = 0.25\n')
+                "modes = 3\n"
+                '[train]\nname = "eurostar"\nmodel = "sim"\n[speeds]\nvalues = [300.0]\n'
+                "[analysis]\ntime_step = 2e-6\n")
         status, body = server.post_case("/api/jobs?kind=run", case)
         assert status == 202, body
         deadline = time.time() + 60
@@ -93,10 +96,23 @@ def test_serve_stops_on_sigterm_while_a_job_runs(tmp_path):
                 break
             time.sleep(0.2)
         assert job["status"] == "running", job
+        # open requests too: a run waiting for its rows, a client following the job's events,
+        # a validation finding the modes of a large deck
+        for path, method, data in (("/api/run", "POST", case), (f"/api/jobs/{body['id']}/events", "GET", None),
+                                   ("/api/validate", "POST", HEAVY)):
+            threading.Thread(target=_quietly, args=(server, method, path, data), daemon=True).start()
+        time.sleep(2.0)
         server.proc.send_signal(signal.SIGTERM)
         try:
-            server.proc.wait(timeout=20)  # seconds, not the job's minutes
+            server.proc.wait(timeout=15)  # seconds, not the job's minutes
         except subprocess.TimeoutExpired:
-            pytest.fail("trainbridge serve did not stop within 20 s of SIGTERM")
+            pytest.fail("trainbridge serve did not stop within 15 s of SIGTERM")
     finally:
         server.stop()
+
+
+def _quietly(server, method, path, data):
+    try:
+        server.request(method, path, data, {"Content-Type": "text/plain"}, timeout=120)
+    except Exception:  # noqa: BLE001  (the server went away: expected)
+        pass
