@@ -37,7 +37,7 @@ def test_json_contract(tmp_path, capsys):
     assert main(["check", str(p), "--json", "--speed-step", "5"]) == 0
     out = capsys.readouterr().out
     d = json.loads(out)  # exactly one JSON object on stdout
-    assert list(d) == KEYS + ["trains"]  # SPEC §10 keys in order, then SPEC §13's
+    assert list(d) == KEYS + ["trains", "modes_source", "positions_m"]  # SPEC §10 keys in order, then SPEC §13's
     assert d["damping"] == pytest.approx(en1991_2.design_damping("prestressed-concrete", 15.0))
     # 3 modes: cut-off max(30 Hz, 1.5 n0, n3) = 45 Hz = 9 n0; 300 km/h = 1.2 x line speed
     assert d["modes"] == 3 and d["max_speed_kmh"] == pytest.approx(300.0)
@@ -112,7 +112,7 @@ def test_console_script_subprocess(tmp_path):
     p = _case(tmp_path)
     r = run_trainbridge("check", p, "--json", "--speed-step", "20")
     assert r.returncode == 0, r.stderr
-    assert list(json.loads(r.stdout)) == KEYS + ["trains"]
+    assert list(json.loads(r.stdout)) == KEYS + ["trains", "modes_source", "positions_m"]
     bad = run_trainbridge("check", tmp_path / "x.toml")
     assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1 and "Traceback" not in bad.stderr
 

@@ -223,7 +223,7 @@ def result():
 def test_check_json_contract(result):
     d = json.loads(result.to_json())
     assert list(d)[: len(SPEC_10_KEYS)] == SPEC_10_KEYS  # the keys, in the SPEC's order
-    assert list(d)[len(SPEC_10_KEYS):] == ["trains"]  # appended (SPEC §13)
+    assert list(d)[len(SPEC_10_KEYS):] == ["trains", "modes_source", "positions_m"]  # appended
     assert d["trains"] == [f"hslm-a{i}" for i in range(1, 11)]
     for c in d["checks"]:
         assert set(c) == {"name", "value", "limit", "pass", "clause"}

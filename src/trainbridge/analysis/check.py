@@ -295,8 +295,10 @@ def check(
         comfort = extra.get("comfort", comfort)
         comfort_level = extra.get("comfort_level", comfort_level)
         comfort_deflection_ratio = extra.get("comfort_deflection_ratio", comfort_deflection_ratio)
+        position_given = extra.get("output_position_given", False)
     else:
         ignored = []
+        position_given = options is not None and float(options.position) != 0.5
     if bridge is None:
         raise InputError("bridge", "no bridge given")
     line, bridge = (bridge, bridge.bending) if hasattr(bridge, "twist_shapes") else (None, bridge)
@@ -308,7 +310,8 @@ def check(
     if comfort or comfort_deflection_ratio is not None:
         comfort_limit(comfort_level)
     options = options if options is not None else AnalysisOptions()
-    if not 0.0 < options.position < 1.0:
+    positions, positions_field = _check_fractions(positions, options)
+    if positions is None and not 0.0 < options.position < 1.0:
         raise InputError("output.position", f"the check needs a point inside the span, got {options.position!r}")
 
     spans = structure_spans(bridge)
@@ -317,7 +320,7 @@ def check(
         deflection_ratio_limit(comfort_deflection_ratio, max(spans), _arrangement(spans), comfort_limit(comfort_level))
     l_phi = determinant_length(spans)
     length = float(bridge.length)
-    xs = reading_positions(bridge, options.position, positions)
+    xs = reading_positions(bridge, options.position, positions, positions_field, position_given)
 
     # the universal trains of Table 6.4 (HSLM-B below 7 m) and the real trains
     names = expand_names(list(trains))
@@ -350,12 +353,15 @@ def check(
     histories = histories and bool(history)
     if isinstance(bridge, _bridge_class()):
         n0, n3 = bridge.first_frequency, None  # n3 = 9 n0 for sine modes
-        n_modes = max(bridge.modes, modes_required(n0))
+        required = modes_required(n0)
+        n_modes = max(bridge.modes, required)
         probe = bridge.replace(damping=0.0, modes=n_modes)
     else:
         probe = enough_modes(bridge)
         n_modes = probe.modes
         n0, n3 = float(probe.frequencies[0]), float(probe.frequencies[2])
+        required = modes_up_to(probe.frequencies, frequency_cutoff(n0, n3))
+    modes_source = modes_basis(bridge.modes, required, n_modes, frequency_cutoff(n0, n3))
     zeta_span = _damping_span(deck, spans, interaction)
     zeta, source = _damping(damping, deck, zeta_span, n0, n_modes, interaction, model)
     if len(spans) > 1 and damping is None:
@@ -469,6 +475,9 @@ def check(
         "maintenance": maintenance,
         "damping_source": source,
         "frequency_cutoff": frequency_cutoff(n0, n3),
+        "modes_source": modes_source,
+        "modes_case": int(bridge.modes),
+        "modes_required": int(required),
         "frequencies": [float(f) for f in b.frequencies],
         "speed_range_kmh": [float(ms_to_kmh(speeds[0])), float(ms_to_kmh(speeds[-1]))],
         "speed_step_kmh": float(speed_step_kmh),
@@ -529,6 +538,7 @@ def check(
         damping=zeta if np.ndim(zeta) == 0 else float(zeta[0]),
         damping_source=source,
         modes=n_modes,
+        modes_source=modes_source,
         max_speed_kmh=round(float(ms_to_kmh(vmax)), 9),
         max_acceleration=float(gov["max_acceleration"]),
         acceleration_limit=a_lim,
@@ -573,21 +583,65 @@ def is_simply_supported(structure) -> bool:
     return sup is None or all(k == "pinned" for k in sup)
 
 
-def reading_positions(structure, position: float, positions=None) -> list[float]:
-    """Positions [m] where the response is read (see :func:`check`)."""
+def _check_fractions(positions, options):
+    """``(fractions, field)``: the reading points the check was given, as fractions of the
+    bridge length, and the key that gave them (``[check] positions`` or ``[output] positions``);
+    ``(None, None)`` when neither was given. Both given and different: InputError (one set of
+    reading points, never one half used)."""
+    given = getattr(options, "positions", None)
+    if positions is not None and given is not None:
+        a, b = [float(p) for p in positions], [float(p) for p in given]
+        if len(a) != len(b) or not np.allclose(a, b, rtol=0.0, atol=1e-12):
+            raise InputError(
+                "output.positions",
+                f"the check reads [check] positions = {a!r}; [output] positions = {b!r} differs: "
+                "give the reading points once",
+            )
+    if positions is not None:
+        return positions, "check.positions"
+    if given is not None:
+        return given, "output.positions"
+    return None, None
+
+
+def reading_positions(structure, position: float, positions=None, field: str | None = None,
+                      position_given: bool = False) -> list[float]:
+    """Positions [m] where the response is read (see :func:`check`).
+
+    ``positions`` (fractions of the length, from ``field``): exactly those points. Otherwise
+    ``position`` for one simply supported span; for any other deck the midpoint and quarter
+    points of every span, with ``position`` added when it was given (``position_given``)."""
     L = float(structure.length)
     if positions is not None:
+        field = field or "check.positions"
         xs = [float(p) * L for p in positions]
         if not xs or any(not 0.0 < p < 1.0 for p in positions):
-            raise InputError("check.positions", f"expected fractions of the bridge length inside (0, 1), got {positions!r}")
+            raise InputError(field, f"the check needs fractions of the bridge length inside (0, 1), got {list(positions)!r}")
         return xs
     if is_simply_supported(structure) and len(structure_spans(structure)) == 1:
         return [position * L]
     sup = np.asarray(structure.support_positions, dtype=float)
     out = []
     for a, c in zip(sup[:-1], sup[1:]):
-        out += [a + f * (c - a) for f in (0.25, 0.5, 0.75)]
+        out += [float(a + f * (c - a)) for f in (0.25, 0.5, 0.75)]
+    x = float(position) * L
+    if position_given and not np.any(np.isclose(out, x, rtol=0.0, atol=1e-9 * L)):
+        out = sorted(out + [x])
     return out
+
+
+def modes_up_to(frequencies, cutoff: float) -> int:
+    """Number of the modes of ``frequencies`` [Hz] (ascending) up to ``cutoff`` [Hz], at least 3
+    (n3 enters the cut-off)."""
+    return max(3, int(np.searchsorted(np.asarray(frequencies, dtype=float), cutoff, side="right")))
+
+
+def modes_basis(case_modes: int, required: int, used: int, cutoff: float) -> str:
+    """Which modes the check keeps and why, in one phrase (text, JSON and report)."""
+    rule = f"EN 1990 A2.4.4.2.1(4)P asks for the {required} up to {cutoff:.4g} Hz"
+    if used == case_modes:
+        return f"the case's {used} modes ({rule})"
+    return f"{used} modes: {rule}, more than the case's {case_modes}"
 
 
 def span_index(structure, xs) -> list[int]:
@@ -611,7 +665,8 @@ def enough_modes(structure):
         n3 = float(f[2]) if f.size >= 3 else None
         cut = frequency_cutoff(float(f[0]), n3) if n3 is not None else None
         if cut is not None and f[-1] > cut:
-            keep = max(3, int(np.searchsorted(f, cut, side="right")))
+            # never fewer than the structure's own modes: the case asked for them
+            keep = max(structure.modes, modes_up_to(f, cut))
             return s if keep == s.modes else s.replace(modes=keep, damping=0.0)
         if m >= MAX_CHECK_MODES or not hasattr(s, "spans"):
             if cut is not None and f[-1] >= cut:
@@ -996,6 +1051,7 @@ def _from_case(case, damping):
     extra = {k: table[k] for k in ("trains", "positions", "comfort", "comfort_level",
                                    "comfort_deflection_ratio") if k in table}
     raw = getattr(case, "raw", None) or {}
+    extra["output_position_given"] = "position" in (raw.get("output") or {})
     tt = raw.get("train") or {}
     if "hslm_b_forces" in tt and "hslm_b_spacing" in tt:
         extra["hslm_b"] = (tt["hslm_b_forces"], float(tt["hslm_b_spacing"]))

@@ -50,7 +50,9 @@ class CheckResult:
     damping_source : str
         Where ``damping`` came from.
     modes : int
-        Number of modes used.
+        Number of modes used: at least the case's, and every mode up to max(30 Hz, 1.5 n0, n3).
+    modes_source : str
+        Which modes those are and why (the case's, or more for EN 1990 A2.4.4.2.1(4)P).
     max_speed_kmh : float
         Maximum design speed [km/h].
     max_acceleration : float
@@ -101,6 +103,7 @@ class CheckResult:
     history: object = None
     frequency_curves: dict = field(default_factory=dict)
     trains: list = field(default_factory=list)
+    modes_source: str = ""
 
     @property
     def passed(self) -> bool:
@@ -130,6 +133,8 @@ class CheckResult:
             "checks": [c.to_dict() for c in self.checks],
             "pass": self.passed,
             "trains": list(self.trains),
+            "modes_source": self.modes_source,
+            "positions_m": [float(x) for x in self.info.get("positions", [])],
         }
 
     def to_json(self, **kwargs) -> str:

@@ -64,7 +64,7 @@ def render_report(result) -> str:
         ("damping ratio used", result.damping),
         ("damping source", result.damping_source),
         ("frequency cut-off max(30 Hz, 1.5 n0, n3) [Hz] (EN 1990 A2.4.4.2.1(4)P)", info["frequency_cutoff"]),
-        ("modes used / their frequencies [Hz]", f"{result.modes}: {_fmt(info['frequencies'])}"),
+        ("modes used / their frequencies [Hz]", f"{result.modes} ({info.get('modes_source', '')}): {_fmt(info['frequencies'])}"),
         ("model / passages computed", f"{info['model']} / {info['n_passages']}"),
     ]
     rows += [
