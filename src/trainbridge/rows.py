@@ -16,6 +16,12 @@ A model may add the optional fields of :data:`OPTIONAL_FIELDS`, always after
 the fields above and in that order. To add one, append its name there and
 document it; :func:`make_row` refuses fields it does not know (typos).
 
+Several output points (``[output] positions`` with more than one entry): the row
+gains ``max_displacement_position`` and ``max_acceleration_position``, the
+points (fractions of the bridge length) where the two maxima occur, and
+``position_of_max_acceleration``, the second under its documented name
+(docs/results.md); :func:`make_row` adds it, no model has to.
+
 This module is a leaf: it imports nothing from trainbridge.
 """
 
@@ -39,6 +45,7 @@ OPTIONAL_FIELDS = (
     "max_carbody_acceleration",  # m/s^2: largest car-body acceleration of a DIM consist
     "max_displacement_position",  # fraction of the length: output point of max |w| (several points)
     "max_acceleration_position",  # fraction of the length: output point of max |w''| (several points)
+    "position_of_max_acceleration",  # the same point under the name of the interface contract
 )
 """Fields a model may add after :data:`ROW_FIELDS`, in this order (floats)."""
 
@@ -99,6 +106,8 @@ def make_row(
         "min_contact_force_ratio_filtered": float(min_contact_force_ratio_filtered),
         "lift_off_duration": float(lift_off_duration),
     }
+    if "max_acceleration_position" in optional:
+        optional.setdefault("position_of_max_acceleration", optional["max_acceleration_position"])
     row.update({k: float(optional[k]) for k in OPTIONAL_FIELDS if k in optional})
     return row
 

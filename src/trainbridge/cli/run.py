@@ -82,30 +82,61 @@ def limits(args) -> dict:
     return out
 
 
-def _format_table(result) -> str:
+def _format_table(result, length: float | None = None) -> str:
+    """The readable table of ``trainbridge run``: one line per train and speed.
+
+    Rows read at several points (``max_acceleration_position``) gain the position of each
+    maximum in m from the entry (``length`` [m], the bridge length); rows of a deck with torsion
+    gain ``max_twist`` [mm over 3 m]."""
+    rows = result.rows
+    where = length is not None and any("max_acceleration_position" in r for r in rows)
+    twist = any("max_twist" in r for r in rows)
     head = (
-        f"{'train':<16} {'speed':>9} {'max w':>10} {'max a':>10} "
-        f"{'min F/P':>8} {'max F/P':>8} {'axle':>5}"
+        f"{'train':<16} {'speed':>9} {'max w':>10}" + (f" {'at':>8}" if where else "")
+        + f" {'max a':>10}" + (f" {'at':>8}" if where else "")
+        + (f" {'twist':>9}" if twist else "")
+        + f" {'min F/P':>8} {'max F/P':>8} {'axle':>5}"
     )
-    units = f"{'':<16} {'[km/h]':>9} {'[mm]':>10} {'[m/s2]':>10} {'[-]':>8} {'[-]':>8} {'':>5}"
+    units = (
+        f"{'':<16} {'[km/h]':>9} {'[mm]':>10}" + (f" {'[m]':>8}" if where else "")
+        + f" {'[m/s2]':>10}" + (f" {'[m]':>8}" if where else "")
+        + (f" {'[mm/3m]':>9}" if twist else "")
+        + f" {'[-]':>8} {'[-]':>8} {'':>5}"
+    )
     lines = [head, units, "-" * len(head)]
-    for r in result.rows:
+    for r in rows:
+        at_w = at_a = ""
+        if where:
+            at_w = f" {_metres(r.get('max_displacement_position'), length)}"
+            at_a = f" {_metres(r.get('max_acceleration_position'), length)}"
+        tw = f" {1e3 * r['max_twist']:9.4f}" if twist and "max_twist" in r else (f" {'':>9}" if twist else "")
         lines.append(
-            f"{r['train']:<16} {r['speed_kmh']:9.2f} {1e3 * r['max_displacement']:10.4f} "
-            f"{r['max_acceleration']:10.4f} {r['min_contact_force_ratio']:8.4f} "
+            f"{r['train']:<16} {r['speed_kmh']:9.2f} {1e3 * r['max_displacement']:10.4f}{at_w} "
+            f"{r['max_acceleration']:10.4f}{at_a}{tw} {r['min_contact_force_ratio']:8.4f} "
             f"{r['max_contact_force_ratio']:8.4f} {int(r['min_contact_force_axle']):5d}"
         )
     g = result.governing()
     lines.append("-" * len(head))
+    at = f" at x = {_metres(g.get('max_acceleration_position'), length).strip()} m" if where else ""
     lines.append(
-        f"model {result.model}: largest acceleration {g['max_acceleration']:.4f} m/s2 "
+        f"model {result.model}: largest acceleration {g['max_acceleration']:.4f} m/s2{at} "
         f"({g['train']} at {g['speed_kmh']:g} km/h); limit {ACCELERATION_LIMIT} m/s2 (ballasted track)"
     )
     gd = result.governing("max_displacement")
+    at = f" at x = {_metres(gd.get('max_displacement_position'), length).strip()} m" if where else ""
     lines.append(
-        f"largest displacement {1e3 * gd['max_displacement']:.4f} mm ({gd['train']} at {gd['speed_kmh']:g} km/h)"
+        f"largest displacement {1e3 * gd['max_displacement']:.4f} mm{at} ({gd['train']} at {gd['speed_kmh']:g} km/h)"
     )
+    if twist:
+        gt = result.governing("max_twist")
+        lines.append(f"largest deck twist {1e3 * gt['max_twist']:.4f} mm over 3 m ({gt['train']} at "
+                     f"{gt['speed_kmh']:g} km/h)")
     return "\n".join(lines)
+
+
+def _metres(fraction, length) -> str:
+    """A position given as a fraction of ``length`` [m], in m, 8 characters wide."""
+    return f"{'':>8}" if fraction is None else f"{float(fraction) * float(length):8.3f}"
 
 
 def _parse_axles(text):
@@ -248,7 +279,7 @@ def execute(args) -> int:
             json.dump(result.to_dict(), sys.stdout)
             sys.stdout.write("\n")
         else:
-            print(_format_table(result))
+            print(_format_table(result, getattr(case.bridge, "length", None)))
         sys.stdout.flush()
     except BrokenPipeError:  # e.g. piped into `head`: not an error of the analysis
         import os
