@@ -57,15 +57,29 @@ def reference_rows(structure, trains, speeds, model, xs):
             train = next(t for t in trains if t.name == r["train"])
             r["y_stat"] = static_max_deflection(structure, train, x)
             r["dynamic_ratio"] = r["max_displacement"] / r["y_stat"]
+            r["at_w"] = float(x) / length
         if merged is None:
             merged = rows
             continue
         for i, r in enumerate(rows):
             ratio = max(merged[i]["dynamic_ratio"], r["dynamic_ratio"])
+            disp = max(merged[i], r, key=lambda q: q["max_displacement"])
+            disp = disp["max_displacement"], disp["at_w"]
             if r["max_acceleration"] > merged[i]["max_acceleration"]:
                 merged[i] = r
             merged[i]["dynamic_ratio"] = ratio
-    return merged
+            merged[i]["max_displacement"], merged[i]["at_w"] = disp
+    out = []
+    for r in merged:  # the fields in the order of the result rows, then the check's own
+        at_w = r.pop("at_w")
+        own = {k: r.pop(k) for k in ("position_m", "y_stat", "dynamic_ratio")}
+        if len(xs) > 1:
+            twist = {"max_twist": r.pop("max_twist")} if "max_twist" in r else {}
+            at_a = own["position_m"] / length
+            r.update(twist, max_displacement_position=at_w, max_acceleration_position=at_a,
+                     position_of_max_acceleration=at_a)
+        out.append({**r, **own})
+    return out
 
 
 def assert_same_rows(got, ref, twist_rel=1e-12):
@@ -105,6 +119,28 @@ def test_envelope_rows_equal_one_sweep_per_point(make, xs, trains, speeds, twist
     twisted = hasattr(structure, "twist_shapes")
     assert all(("max_twist" in r) == twisted for r in got)
 
+
+
+def test_every_point_in_one_passage_on_a_continuous_deck():
+    """The general path (shapes other than sines): the rows of one passage reading the six
+    points (the deflection over the static deflection as the second set of outputs) against one
+    sweep per point, within the solver's forcing tolerance (1e-7; the grids differ)."""
+    beam = ContinuousBeam(spans=(15.0, 20.0), mass_per_length=MASS, bending_stiffness=1.0e10,
+                          damping=ZETA, modes=5)
+    xs = [3.75, 7.5, 11.25, 20.0, 25.0, 30.0]
+    trains = [axle_train(n) for n in ("hslm-a2", "hslm-a7")]
+    ref = reference_rows(beam, trains, SPEEDS[[0, 2, 4]], "moving-loads", xs)
+    got = envelope_rows(beam, trains, SPEEDS[[0, 2, 4]], "moving-loads", AnalysisOptions(), xs)
+    assert len(got) == len(ref)
+    for g, r in zip(got, ref):
+        assert list(g) == list(r)
+        for k, v in r.items():
+            if isinstance(v, float) and k.endswith("position") or k == "position_m":
+                assert g[k] == v, k
+            elif isinstance(v, float):
+                assert g[k] == pytest.approx(v, rel=1e-7), k
+            else:
+                assert g[k] == v, k
 
 
 def test_envelope_rows_with_the_sim_read_the_twist_once():
@@ -166,7 +202,7 @@ def test_check_result_and_report_unchanged(monkeypatch):
 
 
 @pytest.mark.parametrize("make, model, sweeps", [
-    (bending_deck, "moving-loads", 3),
+    (bending_deck, "moving-loads", 1),  # every point in one passage
     (torsional_deck, "moving-loads", 4),  # one sweep per point, and the twist's own
     (torsional_deck, "sim", 3),  # the twist read in the first point's sweep
 ], ids=["bending", "torsion", "torsion-sim"])
@@ -183,7 +219,17 @@ def test_passages_computed_counts_every_sweep(monkeypatch, make, model, sweeps):
         calls.append(len(trains) * np.size(speeds))
         return real(structure, trains, speeds, *args, **kwargs)
 
-    monkeypatch.setattr(sweep_module, "sweep", counting)
+    def counting_outputs(structure, train, speeds, *args, **kwargs):
+        calls.append(np.size(speeds))
+        return real_outputs(structure, train, speeds, *args, **kwargs)
+
+    if model == "moving-loads":  # every passage of travelling loads, counted at the solver
+        import trainbridge.solvers.moving_loads as ml
+
+        real_outputs = ml.sweep_outputs
+        monkeypatch.setattr(ml, "sweep_outputs", counting_outputs)
+    else:
+        monkeypatch.setattr(sweep_module, "sweep", counting)
     structure = make()
     trains = [resolve_train("eurostar", model)] if model == "sim" else [axle_train("hslm-a1")]
     speeds = np.array([250.0, 300.0]) / 3.6

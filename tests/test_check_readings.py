@@ -120,7 +120,9 @@ def test_check_keeps_the_cases_modes(tmp_path):
     assert d["modes"] == 6 and d["modes_source"] == r.modes_source
     # trainbridge run with the case's 6 modes at the check's reading points
     reference = _run_max(case.bridge, _speeds(r), [x / 20.0 for x in r.info["positions"]])
-    assert r.max_acceleration == pytest.approx(reference, rel=1e-9)
+    # every point in one passage on the general path: a finer grid than one point's (the modes
+    # of all the points), equal within the solver's forcing tolerance (1e-7; 3e-9 measured)
+    assert r.max_acceleration == pytest.approx(reference, rel=1e-7)
 
 
 def test_check_adds_modes_the_rule_asks_for():

@@ -702,24 +702,28 @@ def _at(options, x, length):
 
 # -- the envelope over trains, speeds and reading points ------------------------------
 def envelope_rows(structure, trains, speeds, model, options, xs, progress=False) -> list[dict]:
-    """One row per train and speed: the sweep row at the reading point of the largest
-    acceleration, with ``position_m`` [m] of that point, ``y_stat`` [m] (static crawl of the
-    same train there) and ``dynamic_ratio`` = max over the points of ``max_displacement /
-    y_stat``.
+    """One row per train and speed: the sweep row with the largest acceleration over the reading
+    points ``xs`` [m], with ``position_m`` [m] of that point, ``y_stat`` [m] (static crawl of the
+    same train there) and ``dynamic_ratio`` = max over the points of ``max |w| / y_stat``.
+    With several points ``max_displacement`` is the largest over them and the row gains the
+    points of both maxima (``max_displacement_position``, ``max_acceleration_position``,
+    ``position_of_max_acceleration``: fractions of the length).
 
-    One sweep per reading point gives each point's maxima (the ratio needs the displacement
-    at every point, not only the largest over the points). On a deck with torsion the twist
-    (a few hundred rows read at every sample, the expensive part) is read in one sweep only:
-    with travelling loads one more sweep over all the points at once (the twist on the grid of
-    the finest of the points' sweeps), the sweeps per point on :class:`WithoutTwist`; with the
-    other models the sweep at the first point (a passage does not depend on where it is read).
-    The rows equal those of one sweep per point with the twist in each (the envelope before):
-    to 1e-12 (tested); on shapes other than sines the twist to the solver's forcing tolerance
-    (1e-8 measured: the sweep over all points keeps the modes of all of them, whose grid is
-    finer than that of a point that does not read some of them).
+    Travelling loads on a deck without torsion: every point in one passage per train and speed
+    (:func:`_rows_in_one_pass`). Otherwise one sweep per reading point; on a deck with torsion
+    the twist (a few hundred rows read at every sample, the expensive part) is read in one sweep
+    only: with travelling loads one more sweep over all the points at once (the twist on the
+    grid of the finest of the points' sweeps), the sweeps per point on :class:`WithoutTwist`;
+    with the other models the sweep at the first point (a passage does not depend on where it
+    is read). The rows equal those of one sweep per point with the twist in each: to 1e-12
+    (tested); on shapes other than sines the twist to the solver's forcing tolerance (1e-8
+    measured: the sweep over all points keeps the modes of all of them, whose grid is finer
+    than that of a point that does not read some of them).
     """
     from ..solvers.static import static_max_deflection
 
+    if _one_pass(structure, model, xs):
+        return _rows_in_one_pass(structure, trains, speeds, options, xs, progress)
     L = float(structure.length)
     twist_once = has_torsion(structure) and len(xs) > 1
     separate = _twist_swept_apart(structure, model, xs)
@@ -734,21 +738,77 @@ def envelope_rows(structure, trains, speeds, model, options, xs, progress=False)
             r["position_m"] = float(x)
             r["y_stat"] = y[r["train"]]
             r["dynamic_ratio"] = r["max_displacement"] / r["y_stat"] if r["y_stat"] > 0.0 else None
+            if len(xs) > 1:
+                r["max_displacement_position"] = r["max_acceleration_position"] = float(x) / L
         if merged is None:
             merged = rows
             continue
         for i, r in enumerate(rows):
             m = merged[i]
             ratio = max([v for v in (m["dynamic_ratio"], r["dynamic_ratio"]) if v is not None], default=None)
+            disp = max((m, r), key=lambda q: q["max_displacement"])
+            disp = (disp["max_displacement"], disp["max_displacement_position"])
             if r["max_acceleration"] > m["max_acceleration"]:
                 merged[i] = m = r
             m["dynamic_ratio"] = ratio
+            m["max_displacement"], m["max_displacement_position"] = disp
     merged = merged or []
     if separate:
         twist = _twist_all_points(structure, trains, speeds, model, options, xs, progress)
     if twist is not None:
-        merged = [_with_twist(r, tw) for r, tw in zip(merged, twist)]
+        merged = [dict(r, max_twist=float(tw)) for r, tw in zip(merged, twist)]
+    if len(xs) > 1:
+        merged = [_ordered(dict(r, position_of_max_acceleration=r["max_acceleration_position"]))
+                  for r in merged]
     return merged
+
+
+def _one_pass(structure, model, xs) -> bool:
+    """True when :func:`envelope_rows` reads every point in one passage (travelling loads, a deck
+    without torsion, several points)."""
+    return len(xs) > 1 and not has_torsion(structure) and get_model(model, "model").name == "moving-loads"
+
+
+def _rows_in_one_pass(structure, trains, speeds, options, xs, progress=False) -> list[dict]:
+    """The rows of :func:`envelope_rows` from one passage per train and speed that reads every
+    point: the deflection and acceleration rows of the points, and as a second set of outputs
+    (the solver's twist rows, whose largest ``|row @ q|`` it locates like a deflection) the
+    deflection rows divided by each point's static deflection of the train, whose largest value
+    is ``dynamic_ratio`` itself (max over time and points of ``|w_j| / y_stat,j``). Every value is
+    an exact maximum of the solver, as the sweep per point gives it."""
+    import dataclasses
+
+    from ..solvers.moving_loads import sweep_outputs, tlm_row
+    from ..solvers.shapes import output_matrix
+    from ..solvers.static import static_max_deflection
+    from .progress import make_progress
+
+    L = float(structure.length)
+    fractions = tuple(float(x) / L for x in xs)
+    R = output_matrix(structure, dataclasses.replace(options, positions=fractions))
+    v = np.atleast_1d(np.asarray(speeds, dtype=float))
+    bar = make_progress(progress, len(trains) * v.size, "moving-loads")
+    rows = []
+    try:
+        for j, t in enumerate(trains):
+            y = np.array([static_max_deflection(structure, t, x) for x in xs])
+            loaded = y > 0.0
+            ratio_rows = R[loaded] / y[loaded, None] if loaded.any() else None
+            for start in range(0, v.size, 64):
+                part = v[start:start + 64]
+                for s, o in zip(part, sweep_outputs(structure, t, part, R, ratio_rows)):
+                    ia, iw = int(o[4]), int(o[3])
+                    r = tlm_row(t.name, s, o[0], o[1], max_displacement_position=fractions[iw],
+                                max_acceleration_position=fractions[ia])
+                    r.update(position_m=float(xs[ia]), y_stat=float(y[ia]),
+                             dynamic_ratio=float(o[2]) if ratio_rows is not None else None)
+                    rows.append(r)
+                if bar is not None:
+                    bar.set(j * v.size + min(start + 64, v.size))
+    finally:
+        if bar is not None:
+            bar.close()
+    return rows
 
 
 def _twist_swept_apart(structure, model, xs) -> bool:
@@ -759,7 +819,10 @@ def _twist_swept_apart(structure, model, xs) -> bool:
 
 def envelope_sweeps(structure, model, xs) -> int:
     """Sweeps of the whole envelope :func:`envelope_rows` computes: one per reading point, plus
-    the twist's own one where it is read apart."""
+    the twist's own one where it is read apart; one in all when every point is read in one
+    passage."""
+    if _one_pass(structure, model, xs):
+        return 1
     return len(xs) + int(_twist_swept_apart(structure, model, xs))
 
 
@@ -781,12 +844,11 @@ def _twist_all_points(structure, trains, speeds, model, options, xs, progress) -
     return [r["max_twist"] for r in _sweep_rows(structure, trains, speeds, model, opts, progress)]
 
 
-def _with_twist(row: dict, twist: float) -> dict:
-    """``row`` with ``max_twist``, its fields in the order of the result rows
-    (:data:`~trainbridge.rows.ROW_FIELDS`, then the optional fields, then the check's own)."""
+def _ordered(row: dict) -> dict:
+    """``row`` with its fields in the order of the result rows (:data:`~trainbridge.rows.ROW_FIELDS`,
+    then the optional fields, then the check's own)."""
     from ..rows import OPTIONAL_FIELDS, ROW_FIELDS
 
-    row = dict(row, max_twist=float(twist))
     order = [k for k in ROW_FIELDS + OPTIONAL_FIELDS if k in row]
     return {**{k: row[k] for k in order}, **{k: v for k, v in row.items() if k not in order}}
 
