@@ -36,6 +36,10 @@ except the ``*_kmh`` fields; deflections positive downward; ``x`` from the entry
 
 from __future__ import annotations
 
+import dataclasses
+import math
+from dataclasses import dataclass
+
 import numpy as np
 
 from ..codes import deformation, en1991_2
@@ -214,6 +218,8 @@ def check(
     comfort_level: str = "very good",
     comfort_deflection_ratio: float | None = None,
     comfort_speed_step_kmh: float = 5.0,
+    max_work: float | None = None,
+    max_memory: float | None = None,
 ) -> CheckResult:
     """Eurocode dynamic check of a deck (any structure) under the HSLM envelope and real trains.
 
@@ -274,103 +280,37 @@ def check(
     comfort_speed_step_kmh : float
         Speed increment [km/h] of the DIM passages of the comfort check.
 
+    max_work, max_memory : float, optional
+        Limits of the estimated cost of the whole check, refused before it runs
+        (:func:`~trainbridge.analysis.check_cost.check_cost`, docs/limits.md).
+
     Returns
     -------
     CheckResult
     """
-    from ..options import AnalysisOptions
-    from ..trains.library import axle_train, expand_names
+    job = plan_check(
+        case, bridge=bridge, line_speed=line_speed, deck=deck, track=track, options=options,
+        damping=damping, maintenance=maintenance, speed_step_kmh=speed_step_kmh, trains=trains,
+        model=model, history=history, real_trains=real_trains, positions=positions, hslm_b=hslm_b,
+        load_distribution=load_distribution, sleeper_spacing=sleeper_spacing, comfort=comfort,
+        comfort_level=comfort_level, comfort_deflection_ratio=comfort_deflection_ratio,
+        comfort_speed_step_kmh=comfort_speed_step_kmh)
+    from .check_cost import check_within_limits
 
-    extra = {}
-    if case is not None:
-        bridge, line_speed, deck, track, options, damping, extra = _from_case(case, damping)
-        ignored = [t for t, present in (("[speeds]", case.speeds is not None),) if present]
-        if case.train_specs and not ("hslm-b" in case.train_specs and len(case.train_specs) == 1):
-            ignored.append("[train]")
-        real_trains = extra.get("trains", real_trains)
-        positions = extra.get("positions", positions)
-        hslm_b = extra.get("hslm_b", hslm_b)
-        load_distribution = extra.get("load_distribution", load_distribution)
-        sleeper_spacing = extra.get("sleeper_spacing", sleeper_spacing)
-        comfort = extra.get("comfort", comfort)
-        comfort_level = extra.get("comfort_level", comfort_level)
-        comfort_deflection_ratio = extra.get("comfort_deflection_ratio", comfort_deflection_ratio)
-        position_given = extra.get("output_position_given", False)
-    else:
-        ignored = []
-        position_given = options is not None and float(options.position) != 0.5
-    if bridge is None:
-        raise InputError("bridge", "no bridge given")
-    line, bridge = (bridge, bridge.bending) if hasattr(bridge, "twist_shapes") else (None, bridge)
-    if line_speed is None:
-        raise InputError("check.line_speed_kmh", "missing")
-    line_speed = check_positive("check.line_speed_kmh", line_speed)
-    deck, track = deck_type(deck), track_form(track)
-    maintenance_level(maintenance)
-    if comfort or comfort_deflection_ratio is not None:
-        comfort_limit(comfort_level)
-    options = options if options is not None else AnalysisOptions()
-    positions, positions_field = _check_fractions(positions, options)
-    if positions is None and not 0.0 < options.position < 1.0:
-        raise InputError("output.position", f"the check needs a point inside the span, got {options.position!r}")
+    check_within_limits(job, max_work=max_work, max_memory=max_memory)  # before the long work
+    if job.n_speeds > job.speeds.size:  # planned on a sample: the speeds now
+        job = dataclasses.replace(job, speeds=check_speeds(job.line_speed, job.speed_step_kmh))
 
-    spans = structure_spans(bridge)
-    simply = is_simply_supported(bridge)
-    if comfort_deflection_ratio is not None:  # bad input before the long work
-        deflection_ratio_limit(comfort_deflection_ratio, max(spans), _arrangement(spans), comfort_limit(comfort_level))
-    l_phi = determinant_length(spans)
-    length = float(bridge.length)
-    xs = reading_positions(bridge, options.position, positions, positions_field, position_given)
-
-    # the universal trains of Table 6.4 (HSLM-B below 7 m) and the real trains
-    names = expand_names(list(trains))
-    use_b = tuple(trains) == HSLM_A_NAMES and needs_hslm_b(spans[0], simply)
-    if use_b:
-        if hslm_b is None:
-            raise InputError(
-                "train.hslm_b_forces",
-                f"the {spans[0]:g} m simply supported span needs HSLM-B (EN 1991-2 6.4.6.1.1, "
-                "Table 6.4): give hslm_b_forces (N) and hslm_b_spacing (d, m) read off the "
-                "standard's HSLM-B figure for this span",
-            )
-        names = ["hslm-b"]
-    real_names = [n for n in expand_names(list(real_trains))] if real_trains else []
-    train_objs = []
-    for n in names + real_names:
-        if n == "hslm-b":
-            train_objs.append(axle_train("hslm-b", span=spans[0], forces=hslm_b[0], spacing=hslm_b[1]))
-        else:
-            train_objs.append(axle_train(n))
-    distributed = load_distribution == "sleepers"
-    if distributed:
-        from ..trains.distribution import distribute
-
-        train_objs = distribute(train_objs, model, "sleepers", sleeper_spacing)
-    elif load_distribution != "point":
-        raise InputError("track.load_distribution", f'must be "point" or "sleepers", got {load_distribution!r}')
-
-    interaction, histories = _model_capabilities(model)
-    histories = histories and bool(history)
-    if isinstance(bridge, _bridge_class()):
-        n0, n3 = bridge.first_frequency, None  # n3 = 9 n0 for sine modes
-        required = modes_required(n0)
-        n_modes = max(bridge.modes, required)
-        probe = bridge.replace(damping=0.0, modes=n_modes)
-    else:
-        probe = enough_modes(bridge)
-        n_modes = probe.modes
-        n0, n3 = float(probe.frequencies[0]), float(probe.frequencies[2])
-        required = modes_up_to(probe.frequencies, frequency_cutoff(n0, n3))
-    modes_source = modes_basis(bridge.modes, required, n_modes, frequency_cutoff(n0, n3))
-    zeta_span = _damping_span(deck, spans, interaction)
-    zeta, source = _damping(damping, deck, zeta_span, n0, n_modes, interaction, model)
-    if len(spans) > 1 and damping is None:
-        source += f"; span {zeta_span:g} m, the span of the deck giving the lowest value"
-    b = probe.replace(damping=zeta)
-    if line is not None:  # the deck with torsion again, seen from the loaded track
-        b = _on_line_of(line, b, zeta)
-
-    speeds = check_speeds(line_speed, speed_step_kmh)
+    (bridge, line, line_speed, deck, track, options, maintenance, model, history, comfort,
+     comfort_level, comfort_deflection_ratio, comfort_speed_step_kmh, speed_step_kmh, ignored,
+     spans, simply, l_phi, length, xs, names, real_names, use_b, hslm_b, train_objs, distributed,
+     interaction, histories, n0, n3, n_modes, required, modes_source, zeta, source, b, speeds) = (
+        job.bridge, job.line, job.line_speed, job.deck, job.track, job.options, job.maintenance,
+        job.model, job.history, job.comfort, job.comfort_level, job.comfort_deflection_ratio,
+        job.comfort_speed_step_kmh, job.speed_step_kmh, job.ignored, job.spans, job.simply,
+        job.l_phi, job.length, job.xs, job.names, job.real_names, job.use_b, job.hslm_b,
+        job.train_objs, job.distributed, job.interaction, job.histories, job.n0, job.n3,
+        job.n_modes, job.required, job.modes_source, job.zeta, job.source, job.b, job.speeds)
     rows = envelope_rows(b, train_objs, speeds, model, options, xs, progress)
     if not rows:
         raise InputError("check", "the sweep returned no results")
@@ -554,6 +494,205 @@ def check(
         frequency_curves=frequency_limit_curves(),
         trains=[t.name for t in train_objs],
     )
+
+
+def plan_check(
+    case=None,
+    *,
+    bridge=None,
+    line_speed: float | None = None,
+    deck: str | None = None,
+    track: str | None = None,
+    options=None,
+    damping: float | None = None,
+    maintenance: str = "careful",
+    speed_step_kmh: float = 1.0,
+    trains=HSLM_A_NAMES,
+    model: str = "moving-loads",
+    history: bool = True,
+    real_trains=(),
+    positions=None,
+    hslm_b=None,
+    load_distribution: str = "point",
+    sleeper_spacing: float | None = None,
+    comfort: bool = False,
+    comfort_level: str = "very good",
+    comfort_deflection_ratio: float | None = None,
+    comfort_speed_step_kmh: float = 5.0,
+) -> "CheckJob":
+    """The job of :func:`check` before anything long runs: every input validated, the trains
+    (HSLM-A or HSLM-B, the real trains, sleepers), the structure with the check's modes and
+    damping, the speeds and the reading points. The arguments are those of :func:`check`;
+    :func:`~trainbridge.analysis.check_cost.check_cost` estimates the job from it."""
+    from ..options import AnalysisOptions
+    from ..trains.library import axle_train, expand_names
+
+    extra = {}
+    if case is not None:
+        bridge, line_speed, deck, track, options, damping, extra = _from_case(case, damping)
+        ignored = [t for t, present in (("[speeds]", case.speeds is not None),) if present]
+        if case.train_specs and not ("hslm-b" in case.train_specs and len(case.train_specs) == 1):
+            ignored.append("[train]")
+        real_trains = extra.get("trains", real_trains)
+        positions = extra.get("positions", positions)
+        hslm_b = extra.get("hslm_b", hslm_b)
+        load_distribution = extra.get("load_distribution", load_distribution)
+        sleeper_spacing = extra.get("sleeper_spacing", sleeper_spacing)
+        comfort = extra.get("comfort", comfort)
+        comfort_level = extra.get("comfort_level", comfort_level)
+        comfort_deflection_ratio = extra.get("comfort_deflection_ratio", comfort_deflection_ratio)
+        position_given = extra.get("output_position_given", False)
+    else:
+        ignored = []
+        position_given = options is not None and float(options.position) != 0.5
+    if bridge is None:
+        raise InputError("bridge", "no bridge given")
+    line, bridge = (bridge, bridge.bending) if hasattr(bridge, "twist_shapes") else (None, bridge)
+    if line_speed is None:
+        raise InputError("check.line_speed_kmh", "missing")
+    line_speed = check_positive("check.line_speed_kmh", line_speed)
+    deck, track = deck_type(deck), track_form(track)
+    maintenance_level(maintenance)
+    if comfort or comfort_deflection_ratio is not None:
+        comfort_limit(comfort_level)
+    options = options if options is not None else AnalysisOptions()
+    positions, positions_field = _check_fractions(positions, options)
+    if positions is None and not 0.0 < options.position < 1.0:
+        raise InputError("output.position", f"the check needs a point inside the span, got {options.position!r}")
+
+    spans = structure_spans(bridge)
+    simply = is_simply_supported(bridge)
+    if comfort_deflection_ratio is not None:  # bad input before the long work
+        deflection_ratio_limit(comfort_deflection_ratio, max(spans), _arrangement(spans), comfort_limit(comfort_level))
+    l_phi = determinant_length(spans)
+    length = float(bridge.length)
+    xs = reading_positions(bridge, options.position, positions, positions_field, position_given)
+
+    # the universal trains of Table 6.4 (HSLM-B below 7 m) and the real trains
+    names = expand_names(list(trains))
+    use_b = tuple(trains) == HSLM_A_NAMES and needs_hslm_b(spans[0], simply)
+    if use_b:
+        if hslm_b is None:
+            raise InputError(
+                "train.hslm_b_forces",
+                f"the {spans[0]:g} m simply supported span needs HSLM-B (EN 1991-2 6.4.6.1.1, "
+                "Table 6.4): give hslm_b_forces (N) and hslm_b_spacing (d, m) read off the "
+                "standard's HSLM-B figure for this span",
+            )
+        names = ["hslm-b"]
+    real_names = [n for n in expand_names(list(real_trains))] if real_trains else []
+    train_objs = []
+    for n in names + real_names:
+        if n == "hslm-b":
+            train_objs.append(axle_train("hslm-b", span=spans[0], forces=hslm_b[0], spacing=hslm_b[1]))
+        else:
+            train_objs.append(axle_train(n))
+    distributed = load_distribution == "sleepers"
+    if distributed:
+        from ..trains.distribution import distribute
+
+        train_objs = distribute(train_objs, model, "sleepers", sleeper_spacing)
+    elif load_distribution != "point":
+        raise InputError("track.load_distribution", f'must be "point" or "sleepers", got {load_distribution!r}')
+
+    interaction, histories = _model_capabilities(model)
+    histories = histories and bool(history)
+    if isinstance(bridge, _bridge_class()):
+        n0, n3 = bridge.first_frequency, None  # n3 = 9 n0 for sine modes
+        required = modes_required(n0)
+        n_modes = max(bridge.modes, required)
+        probe = bridge.replace(damping=0.0, modes=n_modes)
+    else:
+        probe = enough_modes(bridge)
+        n_modes = probe.modes
+        n0, n3 = float(probe.frequencies[0]), float(probe.frequencies[2])
+        required = modes_up_to(probe.frequencies, frequency_cutoff(n0, n3))
+    modes_source = modes_basis(bridge.modes, required, n_modes, frequency_cutoff(n0, n3))
+    zeta_span = _damping_span(deck, spans, interaction)
+    zeta, source = _damping(damping, deck, zeta_span, n0, n_modes, interaction, model)
+    if len(spans) > 1 and damping is None:
+        source += f"; span {zeta_span:g} m, the span of the deck giving the lowest value"
+    b = probe.replace(damping=zeta)
+    if line is not None:  # the deck with torsion again, seen from the loaded track
+        b = _on_line_of(line, b, zeta)
+
+    speeds, n_speeds = _planned_speeds(line_speed, speed_step_kmh)
+    return CheckJob(bridge=bridge, line=line, line_speed=line_speed, deck=deck, track=track,
+                    options=options, maintenance=maintenance, model=model, history=history,
+                    comfort=comfort, comfort_level=comfort_level,
+                    comfort_deflection_ratio=comfort_deflection_ratio,
+                    comfort_speed_step_kmh=comfort_speed_step_kmh, speed_step_kmh=speed_step_kmh,
+                    ignored=ignored, spans=spans, simply=simply, l_phi=l_phi, length=length, xs=xs,
+                    names=names, real_names=real_names, use_b=use_b, hslm_b=hslm_b,
+                    train_objs=train_objs, distributed=distributed, interaction=interaction,
+                    histories=histories, n0=n0, n3=n3, n_modes=n_modes, required=required,
+                    modes_source=modes_source, zeta=zeta, source=source, b=b, speeds=speeds,
+                    n_speeds=n_speeds)
+
+
+PLANNED_SPEEDS = 100_000
+"""Most speeds :func:`plan_check` builds; beyond, a sample of them stands for all in the estimate
+(the check builds them once the estimate is within the limits)."""
+
+
+def _planned_speeds(line_speed: float, step_kmh: float):
+    """``(speeds, n)``: the check's speeds [m/s] (:func:`~trainbridge.codes.en1991_2.check_speeds`)
+    and how many there are; above :data:`PLANNED_SPEEDS` an even sample of 200 of them."""
+    vmax = round(ms_to_kmh(max_design_speed(line_speed)), 9)
+    step = check_positive("check.speed_step_kmh", step_kmh)
+    start = ms_to_kmh(en1991_2.MIN_CHECK_SPEED)
+    start = start if vmax > start else 0.5 * vmax
+    n = math.floor((vmax - start) / step + 1e-9) + 2  # the design speed may be one more
+    if n <= PLANNED_SPEEDS:
+        v = check_speeds(line_speed, step_kmh)
+        return v, int(v.size)
+    return kmh_to_ms(np.linspace(start, vmax, 200)), int(n)
+
+
+@dataclass(frozen=True, eq=False)
+class CheckJob:
+    """What :func:`check` computes, planned by :func:`plan_check` (SI units; ``speeds`` [m/s],
+    ``xs`` the reading points [m]; ``b`` the structure as analysed, ``bridge`` as given, ``line``
+    the deck with torsion seen from the loaded track or None)."""
+
+    bridge: object
+    line: object
+    line_speed: object
+    deck: object
+    track: object
+    options: object
+    maintenance: object
+    model: object
+    history: object
+    comfort: object
+    comfort_level: object
+    comfort_deflection_ratio: object
+    comfort_speed_step_kmh: object
+    speed_step_kmh: object
+    ignored: object
+    spans: object
+    simply: object
+    l_phi: object
+    length: object
+    xs: object
+    names: object
+    real_names: object
+    use_b: object
+    hslm_b: object
+    train_objs: object
+    distributed: object
+    interaction: object
+    histories: object
+    n0: object
+    n3: object
+    n_modes: object
+    required: object
+    modes_source: object
+    zeta: object
+    source: object
+    b: object
+    speeds: object
+    n_speeds: object
 
 
 # -- structure geometry --------------------------------------------------------------

@@ -53,9 +53,9 @@ def execute(args) -> int:
 
         output_file(args.report, "--report")
     case = load_case(args.case, command="check")
-    _check_cost(case, args.speed_step, lim)
+    # the check estimates its own job (trains, speeds, modes, reading points) before it runs
     result = check(case, maintenance=args.maintenance, speed_step_kmh=args.speed_step,
-                   progress=not (args.quiet or args.json), history=bool(args.report))
+                   progress=not (args.quiet or args.json), history=bool(args.report), **lim)
     if not args.json:
         for note in case.notes:
             print(f"trainbridge: note: {note}", file=sys.stderr)
@@ -66,35 +66,6 @@ def execute(args) -> int:
     else:
         sys.stdout.write(summary(result))
     return 0
-
-
-def _check_cost(case, speed_step_kmh, lim):
-    """Refuse a check beyond the work or memory limits before its sweep (analysis.cost).
-
-    The check sweeps the ten HSLM-A trains from 40 m/s to 1.2 x line speed with
-    the modes up to max(30 Hz, 1.5 n0, n3); the speeds are counted, not built.
-    """
-    import numpy as np
-
-    from ..analysis.check import HSLM_A_NAMES
-    from ..analysis.cost import check_limits
-    from ..codes.en1990_a2 import modes_required
-    from ..codes.en1991_2 import MIN_CHECK_SPEED
-    from ..trains.library import axle_train
-
-    table = case.check or {}
-    if "line_speed_kmh" not in table:
-        return  # check() says what is missing
-    vmax = 1.2 * table["line_speed_kmh"]  # km/h, EN 1991-2 6.4.6.2(1)
-    start = 3.6 * MIN_CHECK_SPEED if vmax > 3.6 * MIN_CHECK_SPEED else 0.5 * vmax
-    n = np.floor((vmax - start) / speed_step_kmh + 1e-9) + 2.0
-    bridge = case.bridge if case.bridge is not None else case.bridge_with_damping(0.0)
-    modes = max(bridge.modes, modes_required(bridge.first_frequency))
-    bridge = bridge.replace(damping=0.0, modes=modes)
-    sample = np.linspace(start, vmax, int(min(n, 200))) / 3.6
-    trains = [axle_train(name) for name in HSLM_A_NAMES]
-    check_limits(bridge, trains, sample, "moving-loads", case.options, n_speeds=n,
-                 speeds_field="--speed-step", **lim)
 
 
 def summary(result) -> str:
