@@ -71,6 +71,12 @@ class Model:
         ``"module:function"`` of the cost estimator
         ``fn(bridge, train, speeds, options, history) -> Cost`` (time steps, DOFs,
         memory; :mod:`trainbridge.solvers.cost`), read before anything runs.
+    two_trains : str or None
+        ``"module:function"`` of the solver of two trains on the deck at once
+        (``[train.second]``: ``fn(bridge, first, second, speeds, options, progress) -> rows``),
+        for models whose response superposes (constant loads); ``None``: not offered.
+    two_trains_cost : str or None
+        ``"module:function"`` of its cost estimator ``fn(bridge, first, second, speeds, options)``.
     """
 
     name: str
@@ -84,6 +90,8 @@ class Model:
     description: str
     sweep_kwargs: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
     cost: str | None = None
+    two_trains: str | None = None
+    two_trains_cost: str | None = None
 
     def __post_init__(self):
         if self.train_kind not in TRAIN_KINDS:
@@ -115,6 +123,15 @@ class Model:
             )
         return _load(self.passage, self.name)
 
+    def load_two_trains(self, field: str = "train.second"):
+        """The two-train solver ``fn(bridge, first, second, speeds, options, progress)`` and its
+        cost estimator; InputError if the model offers none."""
+        if self.two_trains is None:
+            raise InputError(field, f"two trains at once need a model with constant axle loads "
+                             f"(moving-loads), not {self.name!r}")
+        cost = None if self.two_trains_cost is None else _load(self.two_trains_cost, self.name)
+        return _load(self.two_trains, self.name), cost
+
     def load_cost(self):
         """The cost estimator ``fn(bridge, train, speeds, options, history)``, or ``None``."""
         return None if self.cost is None else _load(self.cost, self.name)
@@ -139,6 +156,7 @@ _ML = "trainbridge.solvers.moving_loads"
 _COUPLED = "trainbridge.solvers.coupled"
 _ERRI = "trainbridge.solvers.erri"
 _COST = "trainbridge.solvers.cost"
+_TWO = "trainbridge.solvers.two_trains"
 
 MODELS = MappingProxyType(
     {
@@ -155,6 +173,8 @@ MODELS = MappingProxyType(
                 contact_laws=("permanent",),
                 description="travelling loads (TLM): constant axle loads, closed-form modal response",
                 cost=f"{_COST}:moving_loads",
+                two_trains=f"{_TWO}:sweep_rows",
+                two_trains_cost=f"{_TWO}:cost",
             ),
             Model(
                 name="sim",

@@ -9,7 +9,7 @@ deck is seen from):
   ``Phi_3`` of the check (EN 1991-2 6.4.5.2);
 * **the governing passages**: for every train of the check, the passages at the speeds of its
   largest deck acceleration and of its largest dynamic ratio in the envelope, their twist from
-  the exact modal history (:mod:`trainbridge.analysis.two_tracks`, travelling loads, the modes of
+  the exact modal history (:mod:`trainbridge.solvers.two_trains`, travelling loads, the modes of
   the check), and the ``max_twist`` of the envelope rows when the sweep model reports one.
 
 The larger of the two is compared with the limit for the line speed (A2.4.4.2.2(2)P: 4.5, 3.0,
@@ -73,7 +73,7 @@ def twist_verification(structure, rows, trains, line_speed: float, phi: float, p
         return None, None
     from ..options import AnalysisOptions
     from ..solvers.static import lm71_max_twist
-    from . import two_tracks
+    from ..solvers import two_trains as two_tracks
 
     e = float(structure.eccentricity)
     lim = deformation.twist_limit(ms_to_kmh(line_speed))

@@ -70,7 +70,7 @@ def estimate(bridge, trains, speeds, model="moving-loads", options=None, *, hist
         Field named when the number of speeds drives the cost (``speeds.step``, ``--speed-step``).
     second : SecondTrain, optional
         ``[train.second]``: every train of ``trains`` with this one on the other track at once
-        (:func:`trainbridge.analysis.two_tracks.cost`: both trains over their common window).
+        (:func:`trainbridge.solvers.two_trains.cost`: both trains over their common window).
 
     Returns
     -------
@@ -81,10 +81,10 @@ def estimate(bridge, trains, speeds, model="moving-loads", options=None, *, hist
     v, factor = _sample(speeds, n_speeds)
     total = Cost()
     if second is not None:
-        from .two_tracks import cost as two_track_cost
+        _, two_train_cost = m.load_two_trains()
 
         def fn(b, tr, s, o, h):  # both trains on the deck (histories of maxima only)
-            return two_track_cost(b, tr, second, s, o)
+            return two_train_cost(b, tr, second, s, o)
     if fn is None:  # a model without an estimator: count its rows only
         return Cost(kept=ROW_BYTES * factor * v.size * len(trains), passages=factor * v.size * len(trains))
     for tr in trains:

@@ -144,6 +144,13 @@ def _drivers(cost: Cost, *, rate, rate_field, duration, train, speeds, dofs, dof
     return cost.with_driver(dofs / _REFERENCE["dofs"], dofs_field, f"{dofs} DOFs")
 
 
+frequency_field = _frequency_field
+"""Public name of :func:`_frequency_field` (for the estimators outside this module)."""
+
+name_drivers = _drivers
+"""Public name of :func:`_drivers` (for the estimators outside this module)."""
+
+
 # ---------------------------------------------------------------------------
 # the estimators of the registry
 # ---------------------------------------------------------------------------

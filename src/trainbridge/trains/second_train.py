@@ -1,7 +1,7 @@
 """The train on the other track of a double-track deck (``[train.second]``).
 
 Data only: which train, on which track line, in which direction, and when it enters.
-The response to both trains is computed by :mod:`trainbridge.analysis.two_tracks`.
+The response to both trains is computed by :mod:`trainbridge.solvers.two_trains`.
 Units: m, m/s.
 """
 

@@ -1,0 +1,476 @@
+"""Two trains on the two tracks of a deck at once, under travelling loads (superposition): the
+solver of ``[train.second]``, registered with the travelling-loads model (``trainbridge.models``).
+
+Model
+-----
+The structure is linear and the axle loads are constant (travelling loads, F = P), so the
+response to two trains is the sum of the responses to each. Each train runs on its own
+track line at eccentricity ``e_k`` [m] from the deck axis (:mod:`trainbridge.structures.torsion`:
+its loads enter the bending modes with ``phi_i`` and the torsion modes with ``e_k theta_j``)
+at its own speed ``V_k`` [m/s]. The modal coordinates ``q = [q_1..q_M, q_theta_1..q_theta_T]``
+are the same for both trains (bending deflection, deck rotation), so
+
+    q(t) = q_first(t) + q_second(t),
+
+and the displacement and acceleration on the output line ``y`` and the deck twist are linear
+functionals of the sum (``w + y theta``; ``s (theta(x + 1.5) - theta(x - 1.5))``).
+
+Clock and directions
+--------------------
+``t = 0`` when the first train's front axle enters the deck at ``x = 0``. The second train's
+front axle is ``offset`` [m] of travel before its entry abutment at ``t = 0`` (entry at
+``t_2 = offset / V_2``; a negative offset means it entered earlier). Direction ``"same"``:
+it enters at ``x = 0`` like the first; ``"opposite"``: it enters at the exit abutment
+``x = L`` and runs toward ``x = 0`` (axle ``k`` at ``x = L - (V_2 (t - t_2) - d_k)``). Two
+trains of equal speed with ``offset = 0`` and opposite directions meet at midspan.
+The window runs from the first entry to ``2 / n0`` after the last axle of both trains has
+left (the single-train window of SPEC §8 extended to both).
+
+Each train's modal history is exact (:mod:`trainbridge.solvers.moving_loads`):
+
+* any structure: the exact propagation under the cubic Hermite forcing of
+  :func:`~trainbridge.solvers.moving_loads.response` (forcing error ``<= 1e-7``), one mode at
+  a time (a one-mode view of the structure, read where the shape is largest), on a mirrored
+  view ``phi(L - x)`` of the structure for the opposite direction. Each train is padded with
+  one axle of zero load so that both trains share the same window and time grid;
+* sine modes (one simply supported span, bending and torsion ``sin(n pi x / L)``), on request
+  (``closed_form=True``, the oracle of the tests): the closed form
+  :func:`~trainbridge.solvers.moving_loads.modal_history` at any times; a train in the
+  opposite direction sees ``sin(n pi (L - u) / L) = (-1)^(n+1) sin(n pi u / L)``, so its
+  modal coordinates are the forward ones times ``(-1)^(n+1)``.
+
+Sampling of the maxima
+----------------------
+The sum is sampled on one grid with ``samples_per_period`` (default
+:data:`SAMPLES_PER_PERIOD`) points per period of the fastest component (the highest natural
+frequency or the fastest forcing ``k V / 2 pi``). A peak of a harmonic component sampled
+``N`` times per period is underestimated by at most ``1 - cos(pi / N)`` of its amplitude
+(4.9e-4 at ``N = 100``); the sampled maxima are never above the exact ones. The twist is read
+on the grid of :func:`~trainbridge.structures.torsion.deck_twist_grid` (at most 1e-4 low in
+space). ``tests/test_two_tracks.py`` measures the change as the sampling step halves.
+
+Conventions: SI units; deflections and loads positive downward; ``y`` and ``theta`` as in
+:mod:`trainbridge.structures.torsion`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError, check_positive
+from ..trains.second_train import SecondTrain  # re-exported: tests and the case reader build it
+
+SAMPLES_PER_PERIOD = 100
+"""Samples per period of the fastest response component on the common time grid."""
+
+_CHUNK = 4096
+"""Time samples per block when reading the twist grid."""
+
+
+
+
+# -- views of the structure --------------------------------------------------------------------
+
+@dataclass(frozen=True, eq=False)
+class _Mirrored:
+    """The structure seen from its exit abutment: ``x' = L - x`` (shapes ``phi(L - x')``)."""
+
+    base: object
+
+    @property
+    def length(self):
+        return float(self.base.length)
+
+    def __getattr__(self, name):  # modal data unchanged
+        return getattr(self.base, name)
+
+    @property
+    def support_positions(self):
+        return np.sort(self.length - np.asarray(self.base.support_positions, float))
+
+    @property
+    def sine_span(self):
+        return None
+
+    def shapes(self, x):
+        return self.base.shapes(self.length - np.asarray(x, float))
+
+    def shape_slopes(self, x):
+        return -np.asarray(self.base.shape_slopes(self.length - np.asarray(x, float)))
+
+    def shape_curvatures(self, x):
+        return self.base.shape_curvatures(self.length - np.asarray(x, float))
+
+
+@dataclass(frozen=True, eq=False)
+class _OneMode:
+    """Mode ``i`` of ``base`` alone (a one-mode structure of the protocol; window of ``base``)."""
+
+    base: object
+    i: int
+
+    @property
+    def length(self):
+        return float(self.base.length)
+
+    @property
+    def modes(self):
+        return 1
+
+    def _pick(self, a):
+        return np.asarray(a, float)[..., self.i:self.i + 1]
+
+    @property
+    def omegas(self):
+        return self._pick(self.base.omegas)
+
+    @property
+    def frequencies(self):
+        return self.omegas / (2.0 * math.pi)
+
+    @property
+    def dampings(self):
+        return self._pick(self.base.dampings)
+
+    @property
+    def modal_masses(self):
+        return self._pick(self.base.modal_masses)
+
+    @property
+    def first_frequency(self):
+        return float(self.base.first_frequency)
+
+    @property
+    def support_positions(self):
+        return np.asarray(self.base.support_positions, float)
+
+    sine_span = None
+
+    def shapes(self, x):
+        return self._pick(self.base.shapes(x))
+
+    def shape_slopes(self, x):
+        return self._pick(self.base.shape_slopes(x))
+
+    def shape_curvatures(self, x):
+        return self._pick(self.base.shape_curvatures(x))
+
+
+@dataclass(frozen=True, eq=False)
+class _SineGroup:
+    """Modes ``sin(n pi x / L)``, ``n = 1..K``, unit amplitude (for the closed form)."""
+
+    sine_span: float
+    omegas: np.ndarray
+    dampings: np.ndarray
+    modal_masses: np.ndarray
+
+    @property
+    def modes(self):
+        return int(self.omegas.size)
+
+
+@dataclass(frozen=True, eq=False)
+class _Padded:
+    """A train with its axles shifted ``shift`` [m] back and one zero-load axle at ``tail`` [m]."""
+
+    name: str
+    positions: np.ndarray
+    loads: np.ndarray
+
+
+def _padded(train, shift: float, tail: float) -> _Padded:
+    """(An axle on top of another one is not added: the kernel's events must not coincide.)"""
+    d = np.asarray(train.positions, float) + shift
+    p = np.asarray(train.loads, float)
+    if tail <= d.max() + 1e-9 * max(abs(tail), 1.0):
+        return _Padded(train.name, d, p)
+    return _Padded(train.name, np.append(d, tail), np.append(p, 0.0))
+
+
+def _sine_groups(structure):
+    """``[(indices, L, numbers, amplitudes)]`` of the sine groups, or None for other shapes."""
+    L = getattr(structure, "sine_span", None)
+    if L is not None:
+        m = int(structure.modes)
+        return [(np.arange(m), float(L), np.arange(1, m + 1), np.ones(m))]
+    sm = getattr(structure, "sine_modes", None)
+    if sm is None:
+        return None
+    L, n, a = sm
+    mb = int(structure.bending_modes)
+    groups = []
+    for idx in (np.arange(mb), np.arange(mb, int(structure.modes))):
+        if idx.size == 0:
+            continue
+        if not np.array_equal(n[idx], np.arange(1, idx.size + 1)):
+            return None
+        groups.append((idx, float(L), n[idx], a[idx]))
+    return groups
+
+
+# -- one train's modal history -------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class _Run:
+    """One train on its line: ``line`` the structure seen from its track, entry time [s]."""
+
+    line: object
+    train: object
+    speed: float
+    entry: float
+    opposite: bool
+
+
+def _highest_frequency(line, speed: float) -> float:
+    """Fastest component [Hz]: the highest natural frequency or the fastest forcing ``k V / 2 pi``."""
+    from .moving_loads import shape_table
+
+    groups = _sine_groups(line)
+    if groups is not None:
+        forced = max(float(g[2].max()) for g in groups) * speed / (2.0 * groups[0][1])
+    else:
+        forced = shape_table(line).wavenumber * speed / (2.0 * math.pi)
+    return max(float(np.max(line.frequencies)), forced)
+
+
+def _sine_history(run: _Run, groups, times):
+    from .moving_loads import modal_history
+
+    M = int(run.line.modes)
+    q = np.zeros((times.size, M))
+    qdd = np.zeros_like(q)
+    tau = times - run.entry
+    om, ze, mm = (np.asarray(v, float) for v in (run.line.omegas, run.line.dampings, run.line.modal_masses))
+    for idx, L, n, a in groups:
+        if not np.any(a):
+            continue
+        g = _SineGroup(L, om[idx], ze[idx], mm[idx])
+        qg, _, qddg = modal_history(g, run.train, run.speed, tau)
+        f = a * ((-1.0) ** (n + 1) if run.opposite else 1.0)
+        q[:, idx] = qg * f
+        qdd[:, idx] = qddg * f
+    return q, qdd
+
+
+def _general_history(run: _Run, padded, times):
+    from .moving_loads import analysis_duration, response
+
+    base = _Mirrored(run.line) if run.opposite else run.line
+    M = int(run.line.modes)
+    q = np.zeros((times.size, M))
+    qdd = np.zeros_like(q)
+    L = float(run.line.length)
+    sup = np.asarray(base.support_positions, float)
+    x = np.unique(np.concatenate([np.linspace(0.0, L, 2001), sup]))
+    x = x[(x > 0.0) & (x < L)]
+    phi = np.asarray(base.shapes(x), float)
+    # the train's own window: the common one, or within 1e-9 of it when no axle was padded
+    grid = np.linspace(0.0, analysis_duration(base, padded, run.speed), times.size)
+    for i in range(M):
+        k = int(np.argmax(np.abs(phi[:, i])))
+        if abs(phi[k, i]) == 0.0:
+            continue
+        w, a = response(_OneMode(base, i), padded, run.speed, grid, float(x[k]))
+        q[:, i] = w / phi[k, i]
+        qdd[:, i] = a / phi[k, i]
+    return q, qdd
+
+
+# -- the two trains together ----------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class TwoTrackHistory:
+    """Modal history of both trains on one time grid.
+
+    Attributes
+    ----------
+    time : ndarray (nt,)
+        [s], ``t = 0`` at the earliest entry (the first train's when ``offset >= 0``).
+    q, qddot : ndarray (nt, M + T)
+        Summed modal coordinates [m or rad] and their second derivatives.
+    parts : tuple of (q, qddot)
+        Each train's own modal history on the same grid (first, second).
+    structure : object
+        The deck seen from the first train's line.
+    """
+
+    time: np.ndarray
+    q: np.ndarray
+    qddot: np.ndarray
+    parts: tuple
+    structure: object
+
+
+def _runs(structure, first, second: SecondTrain | None, speed: float):
+    from ..structures.torsion import on_line
+
+    V1 = check_positive("speeds", speed)
+    runs = [_Run(structure, first, V1, 0.0, False)]
+    if second is not None:
+        line2 = on_line(getattr(structure, "deck", structure), second.eccentricity, "train.second.eccentricity")
+        V2 = second.speed if second.speed is not None else V1
+        runs.append(_Run(line2, second.train, V2, second.offset / V2, second.direction == "opposite"))
+    t0 = min(r.entry for r in runs)
+    return [_Run(r.line, r.train, r.speed, r.entry - t0, r.opposite) for r in runs]
+
+
+def history(structure, first, second: SecondTrain | None, speed: float,
+            samples_per_period: int = SAMPLES_PER_PERIOD, closed_form: bool = False) -> TwoTrackHistory:
+    """Exact modal histories of the first train (on ``structure``'s line) and ``second`` at ``speed``.
+
+    Parameters
+    ----------
+    structure : structure protocol
+        The deck seen from the first train's track (a DeckLine, or a structure without torsion).
+    first : AxleTrain
+    second : SecondTrain or None
+        ``None``: the first train alone (same grid and sampling).
+    speed : float
+        The first train's speed [m/s].
+    samples_per_period : int
+        Time samples per period of the fastest component (module docstring).
+    closed_form : bool
+        Sine modes: the closed form instead of the per-mode propagation (the same to 1e-7,
+        exact to rounding, about 4.5 times slower on HSLM trains: used as the oracle in the tests).
+    """
+    if int(samples_per_period) < 4:
+        raise InputError("samples_per_period", "must be at least 4")
+    runs = _runs(structure, first, second, speed)
+    L = float(structure.length)
+    tail = 2.0 / float(structure.first_frequency)
+    ends = [r.entry + (float(np.max(r.train.positions)) + L) / r.speed for r in runs]
+    t_end = max(ends) + tail
+    f_hi = max(_highest_frequency(r.line, r.speed) for r in runs)
+    n = max(2, int(math.ceil(t_end * f_hi * int(samples_per_period))))
+    times = np.linspace(0.0, t_end, n + 1)
+    parts = []
+    for r in runs:
+        groups = _sine_groups(r.line) if closed_form else None
+        if groups is not None:
+            parts.append(_sine_history(r, groups, times))
+        else:
+            # shift the axles by the entry time, pad so that the window ends at t_end
+            padded = _padded(r.train, r.speed * r.entry, r.speed * (t_end - tail) - L)
+            parts.append(_general_history(r, padded, times))
+    q = sum(p[0] for p in parts)
+    qdd = sum(p[1] for p in parts)
+    return TwoTrackHistory(times, q, qdd, tuple(parts), structure)
+
+
+def maxima(h: TwoTrackHistory, options) -> dict:
+    """Row fields of a history: ``max_displacement`` [m], ``max_acceleration`` [m/s^2] over the
+    output points on the output line, ``max_twist`` [m over 3 m] on a deck with torsion, and the
+    positions of the maxima when there are several output points."""
+    from ..structures.torsion import twist_matrix
+
+    from .shapes import output_matrix, output_positions
+
+    phi, fr = output_matrix(h.structure, options), [float(p) for p in output_positions(options)]
+    w = np.abs(h.q @ phi.T)
+    a = np.abs(h.qddot @ phi.T)
+    out = {"max_displacement": float(w.max()), "max_acceleration": float(a.max())}
+    tw = twist_matrix(h.structure)
+    if tw.shape[0]:
+        top = 0.0
+        for s in range(0, h.q.shape[0], _CHUNK):
+            top = max(top, float(np.abs(h.q[s:s + _CHUNK] @ tw.T).max()))
+        out["max_twist"] = top
+    if len(fr) > 1:
+        out["max_displacement_position"] = fr[int(np.argmax(w.max(axis=0)))]
+        out["max_acceleration_position"] = fr[int(np.argmax(a.max(axis=0)))]
+    return out
+
+
+def row_name(first, second: SecondTrain | None) -> str:
+    """``"A + B (opposite)"``: the train names of a two-track row."""
+    if second is None:
+        return first.name
+    return f"{first.name} + {second.train.name}" + (" (opposite)" if second.direction == "opposite" else "")
+
+
+def sweep_rows(structure, first, second: SecondTrain, speeds, options=None, progress=None,
+               samples_per_period: int = SAMPLES_PER_PERIOD) -> list[dict]:
+    """One row (:func:`trainbridge.rows.make_row`) per speed of the first train [m/s], both trains
+    on the deck; ``progress(done, total)`` after each speed."""
+    from ..options import AnalysisOptions
+    from ..rows import make_row
+
+    opts = options or AnalysisOptions()
+    v = np.atleast_1d(np.asarray(speeds, float))
+    rows = []
+    for j, s in enumerate(v):
+        m = maxima(history(structure, first, second, float(s), samples_per_period), opts)
+        rows.append(make_row(row_name(first, second), float(s), **m))
+        if progress is not None:
+            progress(j + 1, v.size)
+    return rows
+
+
+# -- cost before the run ------------------------------------------------------------------------
+
+def cost(structure, first, second: SecondTrain | None, speeds, options=None,
+         samples_per_period: int = SAMPLES_PER_PERIOD):
+    """Estimated cost (:class:`~trainbridge.solvers.cost.Cost`) of :func:`sweep_rows`: ``first``
+    with ``second`` on the other track at every speed [m/s] of the first train.
+
+    Mirrors :func:`history` and :func:`maxima`: per passage the common grid of ``n`` samples over
+    the window of both trains (``samples_per_period`` per period of the fastest component of
+    either: ``steps`` is the solver's own count); each train's modes propagated one at a time
+    over ``n`` steps, each cut into the sub-steps of the travelling-loads recurrence (forcing
+    bound and 6 samples per period of the highest mode: an upper bound for every mode), every
+    axle of the train at every sub-step: work ``M x sub-steps x axles`` per train, as the history
+    of travelling loads counts it; the output and twist rows read at every sample count 1/50 per
+    row and mode (measured about 10 ns against 0.5 us per mode, axle and step). Measured on a
+    25 m deck, 4 and 7 modes, HSLM-A1 + HSLM-A4: 5e6 to 7e6 of this work per second on a loaded
+    core, so the estimate errs on the side of refusing. Memory: the modal histories of both
+    trains and their sum (``6 n M`` floats), the outputs and one block of twist samples.
+    ``second`` None: the first train alone on the same grid rules.
+    """
+    from ..options import AnalysisOptions
+    from ..structures.torsion import twist_matrix
+    from .cost import ROW_BYTES, Cost, frequency_field, name_drivers
+    from .moving_loads import SAMPLES_PER_PERIOD as SWEEP_SPP
+    from .moving_loads import shape_table
+
+    opts = options or AnalysisOptions()
+    v = np.atleast_1d(np.asarray(speeds, float))
+    M = int(structure.modes)
+    L = float(structure.length)
+    tail = 2.0 / float(structure.first_frequency)
+    n_out = len(opts.positions) if opts.positions is not None else 1
+    n_tw = int(twist_matrix(structure).shape[0])
+
+    def line_data(line):
+        """(highest natural frequency [Hz], forced frequency per m/s [1/m], step length [m])"""
+        table = shape_table(line)
+        groups = _sine_groups(line)
+        per_speed = (max(float(g[2].max()) for g in groups) / (2.0 * groups[0][1]) if groups
+                     else table.wavenumber / (2.0 * math.pi))
+        return float(np.max(line.frequencies)), per_speed, table.step_length
+
+    steps = work = transient = 0.0
+    top = (0.0, 0.0, 0.0)  # (samples, rate, window) of the largest passage
+    data = None  # per train: its line's data (the same line at every speed)
+    for s in v:
+        runs = _runs(structure, first, second, float(s))
+        data = data or [line_data(r.line) for r in runs]
+        ends = [r.entry + (float(np.max(r.train.positions)) + L) / r.speed for r in runs]
+        t_end = max(ends) + tail
+        f_hi = max(max(f, c * r.speed) for (f, c, _), r in zip(data, runs))
+        n = max(2, int(math.ceil(t_end * f_hi * int(samples_per_period))))
+        for (f, _, h_vl), r in zip(data, runs):
+            fine = max(8, int(math.ceil(t_end / min(h_vl / r.speed, 1.0 / (SWEEP_SPP * f)))))
+            axles = int(np.asarray(r.train.positions).size) + 1  # + the window's zero-load axle
+            work += M * n * max(1, -(-fine // n)) * axles
+        work += n * M * (2 * n_out + n_tw) / 50.0
+        steps += n
+        transient = max(transient, 8.0 * n * (6 * M + 2 * n_out + 1) + 8.0 * _CHUNK * n_tw)
+        if n > top[0]:
+            top = (n, f_hi * int(samples_per_period), t_end)
+    c = Cost(steps, work, ROW_BYTES * v.size, transient, float(v.size), M)
+    return name_drivers(c, rate=top[1], rate_field=frequency_field(structure), duration=top[2],
+                    train=first, speeds=v, dofs=M, dofs_field="bridge.modes")
