@@ -66,12 +66,17 @@ def lm71_max_deflection(structure, x_out: float, alpha: float = 1.0, resolution:
     wi_pos = np.maximum(wi, 0.0)  # the distributed load only where it deflects x_out downward
     offsets = np.array(LM71_POINT_OFFSETS)
     a = LM71_CENTRAL_HALF_WIDTH
+    centres = np.arange(-a, L + a + resolution, resolution)
+    # every placement at once: the point loads on the influence line, and the trapezoidal rule
+    # of the distributed load outside the central zone of each placement
+    points = structure.influence_deflection(x_out, centres[:, None] + offsets[None, :]).sum(axis=1)
+    dx = np.diff(xs)
     best = 0.0
-    for c in np.arange(-a, L + a + resolution, resolution):
-        w = LM71_POINT_LOAD * float(structure.influence_deflection(x_out, c + offsets).sum())
-        outside = (xs < c - a) | (xs > c + a)
-        w += LM71_DISTRIBUTED * float(np.trapezoid(np.where(outside, wi_pos, 0.0), xs))
-        best = max(best, w)
+    for block in np.array_split(np.arange(centres.size), max(1, centres.size // 512)):
+        c = centres[block, None]
+        f = np.where((xs < c - a) | (xs > c + a), wi_pos, 0.0)
+        dist = (0.5 * (f[:, 1:] + f[:, :-1]) * dx).sum(axis=1)
+        best = max(best, float(np.max(LM71_POINT_LOAD * points[block] + LM71_DISTRIBUTED * dist)))
     return alpha * best
 
 

@@ -39,9 +39,17 @@ Each train's modal history is exact (:mod:`trainbridge.solvers.moving_loads`):
   opposite direction sees ``sin(n pi (L - u) / L) = (-1)^(n+1) sin(n pi u / L)``, so its
   modal coordinates are the forward ones times ``(-1)^(n+1)``.
 
-Sampling of the maxima
-----------------------
-The sum is sampled on one grid with ``samples_per_period`` (default
+Maxima
+------
+Two trains at the same speed in the same direction on lines that see the same shapes (no
+torsion modes, or both tracks at one eccentricity) load every mode through the same shapes:
+:func:`sweep_rows` then runs the travelling-loads solver of one train on the axles of both
+(:func:`one_load_path`), whose maxima are exact (every value a value of the exact solution,
+below it only by a missed extremum, as for one train: docs/benchmarks.md); tested against the
+summed histories sampled 3000 times per period (within 2e-6).
+
+Otherwise (opposite directions, other speeds, tracks at other eccentricities of a deck with
+torsion) the sum is sampled on one grid with ``samples_per_period`` (default
 :data:`SAMPLES_PER_PERIOD`) points per period of the fastest component (the highest natural
 frequency or the fastest forcing ``k V / 2 pi``). A peak of a harmonic component sampled
 ``N`` times per period is underestimated by at most ``1 - cos(pi / N)`` of its amplitude
@@ -392,15 +400,69 @@ def row_name(first, second: SecondTrain | None) -> str:
     return f"{first.name} + {second.train.name}" + (" (opposite)" if second.direction == "opposite" else "")
 
 
+@dataclass(frozen=True, eq=False)
+class _Axles:
+    """Constant axle loads (the part of an AxleTrain the travelling-loads solver reads)."""
+
+    name: str
+    positions: np.ndarray
+    loads: np.ndarray
+
+
+def one_load_path(structure, first, second: SecondTrain | None, name: str | None = None):
+    """Both trains as one set of axle loads, or None when they do not load the deck alike.
+
+    Two trains at the same speed in the same direction on lines that see the same shapes (a deck
+    without torsion modes, or both tracks at the same eccentricity) load every mode through the
+    same shapes: their response is that of one train with the axles of both, the second's at
+    ``d_k + offset`` behind the first's front axle (its entry ``offset / V`` later). Coincident
+    axles are merged (their loads added: the same forcing). ``second.speed`` given: only when it
+    is the first's (the caller checks the speed)."""
+    if second is None:
+        return first
+    if second.direction != "same":
+        return None
+    e1 = getattr(structure, "eccentricity", None)
+    if e1 is not None and float(second.eccentricity) != float(e1):
+        return None
+    d = np.concatenate([np.asarray(first.positions, float),
+                        np.asarray(second.train.positions, float) + float(second.offset)])
+    p = np.concatenate([np.asarray(first.loads, float), np.asarray(second.train.loads, float)])
+    d = d - d.min()
+    key = np.round(d, 9)
+    pos, inv = np.unique(key, return_inverse=True)
+    loads = np.zeros(pos.size)
+    np.add.at(loads, inv, p)
+    return _Axles(name or row_name(first, second), np.ascontiguousarray(pos), np.ascontiguousarray(loads))
+
+
+def _exact_path(structure, first, second, speeds):
+    """The merged axles when every speed of ``speeds`` [m/s] lets both trains share one load path."""
+    if second is not None and second.speed is not None:
+        v = np.atleast_1d(np.asarray(speeds, float))
+        if not np.all(np.abs(v - float(second.speed)) <= 1e-12 * v):
+            return None
+    return one_load_path(structure, first, second)
+
+
 def sweep_rows(structure, first, second: SecondTrain, speeds, options=None, progress=None,
                samples_per_period: int = SAMPLES_PER_PERIOD) -> list[dict]:
     """One row (:func:`trainbridge.rows.make_row`) per speed of the first train [m/s], both trains
-    on the deck; ``progress(done, total)`` after each speed."""
+    on the deck; ``progress(done, total)`` after each speed.
+
+    Same speed and direction on lines of the same shapes (:func:`one_load_path`): the exact maxima
+    of the travelling-loads solver for the axles of both trains, as for one train (every value
+    a value of the exact solution). Otherwise both modal histories summed on a common grid and
+    sampled (module docstring: at most ``1 - cos(pi / samples_per_period)`` low)."""
     from ..options import AnalysisOptions
     from ..rows import make_row
+    from .moving_loads import sweep_rows as one_train_rows
 
     opts = options or AnalysisOptions()
     v = np.atleast_1d(np.asarray(speeds, float))
+    merged = _exact_path(structure, first, second, v)
+    if merged is not None:
+        return one_train_rows(structure, merged, v, opts, progress)
     rows = []
     for j, s in enumerate(v):
         m = maxima(history(structure, first, second, float(s), samples_per_period), opts)
@@ -438,6 +500,11 @@ def cost(structure, first, second: SecondTrain | None, speeds, options=None,
 
     opts = options or AnalysisOptions()
     v = np.atleast_1d(np.asarray(speeds, float))
+    merged = _exact_path(structure, first, second, v)
+    if merged is not None:  # one train's sweep with the axles of both
+        from .cost import moving_loads
+
+        return moving_loads(structure, merged, v, opts, False)
     M = int(structure.modes)
     L = float(structure.length)
     tail = 2.0 / float(structure.first_frequency)
