@@ -4,8 +4,12 @@ import numpy as np
 import pytest
 
 from trainbridge import Bridge
-from trainbridge.codes.en1991_2 import (LM71_CENTRAL_HALF_WIDTH, LM71_DISTRIBUTED, LM71_POINT_LOAD,
-                                        LM71_POINT_OFFSETS)
+from trainbridge.codes.en1991_2 import (
+    LM71_CENTRAL_HALF_WIDTH,
+    LM71_DISTRIBUTED,
+    LM71_POINT_LOAD,
+    LM71_POINT_OFFSETS,
+)
 from trainbridge.solvers.static import lm71_max_deflection
 from trainbridge.structures import ContinuousBeam
 

@@ -301,16 +301,17 @@ def check(
     if job.n_speeds > job.speeds.size:  # planned on a sample: the speeds now
         job = dataclasses.replace(job, speeds=check_speeds(job.line_speed, job.speed_step_kmh))
 
-    (bridge, line, line_speed, deck, track, options, maintenance, model, history, comfort,
-     comfort_level, comfort_deflection_ratio, comfort_speed_step_kmh, speed_step_kmh, ignored,
-     spans, simply, l_phi, length, xs, names, real_names, use_b, hslm_b, train_objs, distributed,
-     interaction, histories, n0, n3, n_modes, required, modes_source, zeta, source, b, speeds) = (
-        job.bridge, job.line, job.line_speed, job.deck, job.track, job.options, job.maintenance,
-        job.model, job.history, job.comfort, job.comfort_level, job.comfort_deflection_ratio,
+    # the planned job, by the names the rest of the check uses
+    (bridge, line_speed, deck, track, options, maintenance, model, comfort, comfort_level,
+     comfort_deflection_ratio, comfort_speed_step_kmh, speed_step_kmh, ignored, spans, simply,
+     l_phi, length, xs, names, real_names, use_b, hslm_b, train_objs, distributed, histories,
+     n0, n3, n_modes, modes_source, zeta, source, b, speeds) = (
+        job.bridge, job.line_speed, job.deck, job.track, job.options, job.maintenance,
+        job.model, job.comfort, job.comfort_level, job.comfort_deflection_ratio,
         job.comfort_speed_step_kmh, job.speed_step_kmh, job.ignored, job.spans, job.simply,
         job.l_phi, job.length, job.xs, job.names, job.real_names, job.use_b, job.hslm_b,
-        job.train_objs, job.distributed, job.interaction, job.histories, job.n0, job.n3,
-        job.n_modes, job.required, job.modes_source, job.zeta, job.source, job.b, job.speeds)
+        job.train_objs, job.distributed, job.histories, job.n0, job.n3, job.n_modes,
+        job.modes_source, job.zeta, job.source, job.b, job.speeds)
     rows = envelope_rows(b, train_objs, speeds, model, options, xs, progress)
     if not rows:
         raise InputError("check", "the sweep returned no results")
@@ -417,7 +418,7 @@ def check(
         "frequency_cutoff": frequency_cutoff(n0, n3),
         "modes_source": modes_source,
         "modes_case": int(bridge.modes),
-        "modes_required": int(required),
+        "modes_required": int(job.required),
         "frequencies": [float(f) for f in b.frequencies],
         "speed_range_kmh": [float(ms_to_kmh(speeds[0])), float(ms_to_kmh(speeds[-1]))],
         "speed_step_kmh": float(speed_step_kmh),
@@ -519,7 +520,7 @@ def plan_check(
     comfort_level: str = "very good",
     comfort_deflection_ratio: float | None = None,
     comfort_speed_step_kmh: float = 5.0,
-) -> "CheckJob":
+) -> CheckJob:
     """The job of :func:`check` before anything long runs: every input validated, the trains
     (HSLM-A or HSLM-B, the real trains, sleepers), the structure with the check's modes and
     damping, the speeds and the reading points. The arguments are those of :func:`check`;

@@ -10,9 +10,6 @@ this module.
 from __future__ import annotations
 
 from ..models import get_model
-from .cost import check_limits
-from .progress import make_progress
-from .sweep_result import SweepResult
 from ..solvers.two_trains import (  # noqa: F401  (re-exported)
     SAMPLES_PER_PERIOD,
     SecondTrain,
@@ -23,6 +20,9 @@ from ..solvers.two_trains import (  # noqa: F401  (re-exported)
     row_name,
     sweep_rows,
 )
+from .cost import check_limits
+from .progress import make_progress
+from .sweep_result import SweepResult
 
 
 def run_two_tracks(case, progress=False, *, max_work=None, max_memory=None):

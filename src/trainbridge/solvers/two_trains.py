@@ -374,7 +374,6 @@ def maxima(h: TwoTrackHistory, options) -> dict:
     output points on the output line, ``max_twist`` [m over 3 m] on a deck with torsion, and the
     positions of the maxima when there are several output points."""
     from ..structures.torsion import twist_matrix
-
     from .shapes import output_matrix, output_positions
 
     phi, fr = output_matrix(h.structure, options), [float(p) for p in output_positions(options)]
