@@ -18,7 +18,7 @@ Measured (2026-12-23, two cores shared by about eight jobs, step 1 km/h, 217 spe
 one HSLM-A envelope at one point 2170 passages in 43.7 s (20.2 ms a passage); the whole check
 2821 passages at 24 points in 217.2 s (77.0 ms a passage): ratio 4.97. Before reading every point
 in one passage and placing LM71 at once the same run took 9.7x with every point in one passage
-but LM71 placed one at a time (651 s), and one sweep per point (24 sweeps) before that. Of the
+but LM71 placed one at a time (651 s); one sweep per point (24 sweeps, as before) not measured. Of the
 217 s: about 19 s the static crawls of the 13 trains at the 24 points, 5 s LM71, the rest the
 passages, each reading 24 deflection and acceleration rows and 24 ratio rows (about 3.3x the
 cost of one row on the general path).
