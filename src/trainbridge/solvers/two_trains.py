@@ -24,7 +24,7 @@ it enters at ``x = 0`` like the first; ``"opposite"``: it enters at the exit abu
 ``x = L`` and runs toward ``x = 0`` (axle ``k`` at ``x = L - (V_2 (t - t_2) - d_k)``). Two
 trains of equal speed with ``offset = 0`` and opposite directions meet at midspan.
 The window runs from the first entry to ``2 / n0`` after the last axle of both trains has
-left (the single-train window of SPEC §8 extended to both).
+left (the window of one train, docs/results.md, extended to both).
 
 Each train's modal history is exact (:mod:`trainbridge.solvers.moving_loads`):
 
