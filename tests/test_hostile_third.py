@@ -352,3 +352,28 @@ def test_extreme_torsion_constants_name_themselves(write_case, gj, ip, field):
     p = simple(write_case, bridge=f"torsional_stiffness = {gj}\npolar_mass_moment = {ip}\n"
                                   "torsion_modes = 1\nhalf_width = 3.0", train="eccentricity = 1.0")
     refused(field, "run", p)
+
+
+def test_mass_normalised_fe_modes_run_as_the_unnormalised_ones(write_case, tmp_path):
+    """FE programs often write mass-normalised modes (modal mass 1 kg): the implied deck mass
+    M / int phi^2 dx is what is range-checked, so both forms give the same response."""
+    import json
+    import math
+
+    length, m = 25.0, 22000.0
+    mass = m * length / 2.0  # unit-amplitude sine: int m phi^2 dx = m L / 2
+    scale = 1.0 / math.sqrt(mass)
+    n = 201
+    xs = [length * i / (n - 1) for i in range(n)]
+    (tmp_path / "unit.csv").write_text("x,m1\n" + "".join(
+        f"{x:.9g},{math.sin(math.pi * x / length):.9g}\n" for x in xs))
+    (tmp_path / "norm.csv").write_text("x,m1\n" + "".join(
+        f"{x:.9g},{scale * math.sin(math.pi * x / length):.9g}\n" for x in xs))
+    rows = {}
+    for name, mm in (("unit", mass), ("norm", 1.0)):
+        case = write_case(MODES.format(f=5.0, mm=mm).replace('"m.csv"', f'"{name}.csv"'))
+        rc, out, err, _ = cli("run", case, "--json")
+        assert rc == 0, err
+        rows[name] = json.loads(out)["results"][0]
+    for key in ("max_displacement", "max_acceleration"):
+        assert rows["norm"][key] == pytest.approx(rows["unit"][key], rel=1e-6)

@@ -55,10 +55,11 @@ RANGES = {
         "damping ratio of a railway deck: 0.5-2.5 % (EN 1991-2 Table 6.6) plus up to "
         "about 1 % (Eq. 6.13); at 1 the deck is critically damped",
     ),
-    "bridge.modal_masses": Range(
-        "kg", (10.0, 1e10), (1000.0, 1e7),
-        "the modal mass of a bending mode is about half the deck's mass (m L / 2): "
-        "25 kg for 0.5 m of a 100 kg/m deck to 1e9 kg for 2000 m of 1e6 kg/m",
+    "bridge.modal_mass_per_length": Range(
+        "kg/m", (100.0, 1e6), (1000.0, 1e5),
+        "a modal mass divided by the integral of its shape squared over the bridge is the "
+        "deck's mass per length the file implies (any normalisation of the shapes: "
+        "mass-normalised FE modes give 1 kg); railway decks weigh about 2 to 60 t/m",
     ),
     "bridge.length": Range(
         "m", (0.5, 20_000.0), (2.0, 5000.0),
@@ -211,7 +212,6 @@ def check_bridge(params: dict, notes: list) -> None:
     if isinstance(freqs, (list, tuple)) and _values(freqs) is not None:
         lowest = min(range(len(freqs)), key=lambda i: freqs[i])  # the first frequency: noted too
         check("bridge.frequency", freqs[lowest], notes, name=f"bridge.frequencies[{lowest}]")
-    _check_each("bridge.modal_masses", params.get("modal_masses"), notes)
     n0 = first_frequency(params)
     if n0 is not None:
         name = "bridge.frequency" if params.get("frequency") is not None else "bridge.bending_stiffness"
@@ -327,6 +327,24 @@ def check_structure(structure, kind: str, notes: list) -> None:
     freqs = getattr(structure, "frequencies", None)
     if freqs is not None and len(freqs) and all(_is_number(float(f)) for f in freqs):
         check("bridge.frequency", float(min(freqs)), notes, name=frequency_field)
+    if kind == "modes":
+        _check_modal_masses(structure, notes)
+
+
+def _check_modal_masses(structure, notes: list) -> None:
+    """The mass per length a mode file implies, ``M_i / int phi_i^2 dx``, for every mode kept:
+    independent of how the shapes are normalised (a modal mass alone is not)."""
+    import numpy as np
+
+    length = float(structure.length)
+    x = np.linspace(0.0, length, 2001)
+    phi2 = np.asarray(structure.shapes(x), float) ** 2
+    integral = np.sum(0.5 * (phi2[1:] + phi2[:-1]) * np.diff(x)[:, None], axis=0)
+    masses = np.asarray(structure.modal_masses, float)
+    for i, (mi, ii) in enumerate(zip(masses, integral)):
+        if not (ii > 0.0 and np.isfinite(ii)):
+            raise InputError("bridge.file", f"mode {i + 1} of the file is zero along the bridge")
+        check("bridge.modal_mass_per_length", float(mi / ii), notes, name=f"bridge.modal_masses[{i}]")
 
 
 def check_train(train, notes: list, field: str = "train.name") -> None:

@@ -275,7 +275,7 @@ class ModalBridge(StructureBase):
         """``(knots, phi, phi', phi'')`` at the file's positions from the entry, each (n, M).
 
         The shapes between two knots are the quintic Hermite interpolant of these values
-        (:func:`trainbridge.solvers.shapes.quintic_hermite`): exactly the spline of each span.
+        (:func:`trainbridge.structures.interpolation.quintic_hermite`): exactly the spline of each span.
         An interior support is a double knot (left-hand limits, then right-hand ones).
         """
         return tuple(a.copy() for a in self._knot_table)
@@ -294,7 +294,7 @@ class ModalBridge(StructureBase):
         return np.einsum("...i,...i,i->...", self.shapes(xr), self.shapes(xl), k)
 
     def _evaluate(self, x, deriv: int) -> np.ndarray:
-        from ..solvers.shapes import quintic_hermite
+        from .interpolation import quintic_hermite
 
         x = np.asarray(x, dtype=float)
         knots = self._knot_table[0]
