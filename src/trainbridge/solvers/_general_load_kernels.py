@@ -14,9 +14,17 @@ read from a table of values, slopes and curvatures per support-to-support segmen
 interpolated by quintic Hermite polynomials (the same axle on the same segment between events:
 its forcing is smooth there).
 
-Speed: the forcing is summed over the axles in one loop per instant with the interpolation
-basis written out (no call per axle: an array handed to a compiled helper costs two atomic
-reference-count operations, which were a third of a passage).
+The forcing depends on time only through the train's position ``x = V t``: ``f_i = G_i(x)``,
+``f_i' = V G_i'``, ``f_i'' = V^2 G_i''`` with ``G_i(x) = sum_k P_k phi_i(x - d_k) / M_i``. A sweep
+therefore tabulates ``G``, ``G'``, ``G''`` once per train (:func:`train_table`: the sum over the
+axles at nodes every ``k dx = 0.1``, pieces ending at every event, quintic Hermite cells, error
+2e-11 of the forcing), and a passage reads the forcing of all its modes from one cell at any
+instant, whatever the number of axles on the structure (a long viaduct carries twenty or more:
+summing them at every step was nine tenths of a passage of 16 modes on eight spans).
+
+Speed: the loops are compiled without reference counting (an array handed to a compiled helper
+otherwise costs two atomic reference-count operations, which were a third of a passage); the
+interpolation basis is written out once per cell read (:func:`_add_cell`).
 """
 
 from __future__ import annotations
@@ -44,18 +52,70 @@ _NC = 6
 """Coefficients of the forcing polynomial in time (quintic)."""
 _CW = 2 + 2 * _NC
 """Per mode in a stored candidate: q0, qd0, the forcing's and the particular part's coefficients."""
-
+_TRAIN_CELLS = 2.0
+"""A cell of the train's forcing table is at most this many cells of the shape table (``k dx``
+0.1 against 0.05: quintic Hermite error ``(k dx)^6 / 46080 = 2e-11`` of the forcing)."""
 
 # ---------------------------------------------------------------------------
-# the forcing: quintic Hermite in space (table), quintic Hermite in time
+# the forcing: quintic Hermite in space (tables), quintic Hermite in time
 # ---------------------------------------------------------------------------
+@njit(cache=True, inline="always")
+def _add_cell(r, dx, P, speed, y, m, c, k0, i0, F):
+    """Add ``P`` times the quintic Hermite interpolant of the nodal values ``y``, slopes ``m`` and
+    curvatures ``c`` (node, mode) on the cell ``k0, k0 + 1`` of length ``dx`` at ``r`` in [0, 1]
+    to ``F[0, i]``, its derivative in space times ``speed`` to ``F[1, i]`` and its second
+    derivative times ``speed^2`` to ``F[2, i]`` (modes ``i >= i0``)."""
+    r2 = r * r
+    r3 = r2 * r
+    r4 = r3 * r
+    r5 = r4 * r
+    Pv = P * speed / dx
+    Pa = P * (speed / dx) * (speed / dx)
+    dx2 = dx * dx
+    # values: quintic Hermite basis of (y0, dx m0, dx^2 c0, y1, dx m1, dx^2 c1)
+    a3 = 10.0 * r3 - 15.0 * r4 + 6.0 * r5
+    a0 = P * (1.0 - a3)
+    a1 = P * dx * (r - 6.0 * r3 + 8.0 * r4 - 3.0 * r5)
+    a2 = P * dx2 * 0.5 * (r2 - 3.0 * r3 + 3.0 * r4 - r5)
+    a4 = P * dx * (-4.0 * r3 + 7.0 * r4 - 3.0 * r5)
+    a5 = P * dx2 * 0.5 * (r3 - 2.0 * r4 + r5)
+    a3 = P * a3
+    # first derivatives (d/dr, times V / dx)
+    b3 = 30.0 * r2 - 60.0 * r3 + 30.0 * r4
+    b0 = -Pv * b3
+    b1 = Pv * dx * (1.0 - 18.0 * r2 + 32.0 * r3 - 15.0 * r4)
+    b2 = Pv * dx2 * 0.5 * (2.0 * r - 9.0 * r2 + 12.0 * r3 - 5.0 * r4)
+    b4 = Pv * dx * (-12.0 * r2 + 28.0 * r3 - 15.0 * r4)
+    b5 = Pv * dx2 * 0.5 * (3.0 * r2 - 8.0 * r3 + 5.0 * r4)
+    b3 = Pv * b3
+    # second derivatives (d2/dr2, times (V / dx)^2)
+    e3 = 60.0 * r - 180.0 * r2 + 120.0 * r3
+    e0 = -Pa * e3
+    e1 = Pa * dx * (-36.0 * r + 96.0 * r2 - 60.0 * r3)
+    e2 = Pa * dx2 * 0.5 * (2.0 - 18.0 * r + 36.0 * r2 - 20.0 * r3)
+    e4 = Pa * dx * (-24.0 * r + 84.0 * r2 - 60.0 * r3)
+    e5 = Pa * dx2 * 0.5 * (6.0 * r - 24.0 * r2 + 20.0 * r3)
+    e3 = Pa * e3
+    k1 = k0 + 1
+    for i in range(i0, F.shape[1]):
+        y0 = y[k0, i]
+        m0 = m[k0, i]
+        c0 = c[k0, i]
+        y1 = y[k1, i]
+        m1 = m[k1, i]
+        c1 = c[k1, i]
+        F[0, i] += a0 * y0 + a1 * m0 + a2 * c0 + a3 * y1 + a4 * m1 + a5 * c1
+        F[1, i] += b0 * y0 + b1 * m0 + b2 * c0 + b3 * y1 + b4 * m1 + b5 * c1
+        F[2, i] += e0 * y0 + e1 * m0 + e2 * c0 + e3 * y1 + e4 * m1 + e5 * c1
+
+
 @njit(cache=True, _nrt=False)
 def _forcing(t, tm, speed, positions, loads, first, seg_a, seg_b, seg_dx, seg_n, seg_off,
              tab_phi, tab_dphi, tab_ddphi, i0, F):
     """``F[0, i], F[1, i], F[2, i]``, modes ``i >= i0``: modal force per unit modal mass at ``t`` and its
-    first two time derivatives, every axle read on the segment holding it at ``tm`` (one-sided
-    values at an event). ``first``: the first axle that may be on the structure at ``tm``;
-    returns the updated value.
+    first two time derivatives, summed over the axles, every axle read on the segment holding it
+    at ``tm`` (one-sided values at an event). ``first``: the first axle that may be on the
+    structure at ``tm``; returns the updated value.
 
     ``tab_phi``, ``tab_dphi``, ``tab_ddphi`` (node, mode): shape values, slopes and curvatures
     divided by ``M_i``; between nodes the quintic Hermite interpolant and its derivatives."""
@@ -84,72 +144,124 @@ def _forcing(t, tm, speed, positions, loads, first, seg_a, seg_b, seg_dx, seg_n,
             c = 0
         elif c > seg_n[s] - 1:
             c = seg_n[s] - 1
-        r = u - c
-        r2 = r * r
-        r3 = r2 * r
-        r4 = r3 * r
-        r5 = r4 * r
-        P = loads[k]
-        Pv = P * speed / dx
-        Pa = P * (speed / dx) * (speed / dx)
-        dx2 = dx * dx
-        # values: quintic Hermite basis of (y0, dx m0, dx^2 c0, y1, dx m1, dx^2 c1)
-        a3 = 10.0 * r3 - 15.0 * r4 + 6.0 * r5
-        a0 = P * (1.0 - a3)
-        a1 = P * dx * (r - 6.0 * r3 + 8.0 * r4 - 3.0 * r5)
-        a2 = P * dx2 * 0.5 * (r2 - 3.0 * r3 + 3.0 * r4 - r5)
-        a4 = P * dx * (-4.0 * r3 + 7.0 * r4 - 3.0 * r5)
-        a5 = P * dx2 * 0.5 * (r3 - 2.0 * r4 + r5)
-        a3 = P * a3
-        # first derivatives (d/dr, times V / dx)
-        b3 = 30.0 * r2 - 60.0 * r3 + 30.0 * r4
-        b0 = -Pv * b3
-        b1 = Pv * dx * (1.0 - 18.0 * r2 + 32.0 * r3 - 15.0 * r4)
-        b2 = Pv * dx2 * 0.5 * (2.0 * r - 9.0 * r2 + 12.0 * r3 - 5.0 * r4)
-        b4 = Pv * dx * (-12.0 * r2 + 28.0 * r3 - 15.0 * r4)
-        b5 = Pv * dx2 * 0.5 * (3.0 * r2 - 8.0 * r3 + 5.0 * r4)
-        b3 = Pv * b3
-        # second derivatives (d2/dr2, times (V / dx)^2)
-        e3 = 60.0 * r - 180.0 * r2 + 120.0 * r3
-        e0 = -Pa * e3
-        e1 = Pa * dx * (-36.0 * r + 96.0 * r2 - 60.0 * r3)
-        e2 = Pa * dx2 * 0.5 * (2.0 - 18.0 * r + 36.0 * r2 - 20.0 * r3)
-        e4 = Pa * dx * (-24.0 * r + 84.0 * r2 - 60.0 * r3)
-        e5 = Pa * dx2 * 0.5 * (6.0 * r - 24.0 * r2 + 20.0 * r3)
-        e3 = Pa * e3
-        k0 = seg_off[s] + c
-        k1 = k0 + 1
-        for i in range(i0, M):
-            y0 = tab_phi[k0, i]
-            m0 = tab_dphi[k0, i]
-            c0 = tab_ddphi[k0, i]
-            y1 = tab_phi[k1, i]
-            m1 = tab_dphi[k1, i]
-            c1 = tab_ddphi[k1, i]
-            F[0, i] += a0 * y0 + a1 * m0 + a2 * c0 + a3 * y1 + a4 * m1 + a5 * c1
-            F[1, i] += b0 * y0 + b1 * m0 + b2 * c0 + b3 * y1 + b4 * m1 + b5 * c1
-            F[2, i] += e0 * y0 + e1 * m0 + e2 * c0 + e3 * y1 + e4 * m1 + e5 * c1
+        _add_cell(u - c, dx, loads[k], speed, tab_phi, tab_dphi, tab_ddphi, seg_off[s] + c, i0, F)
         k += 1
     return first
 
 
+@njit(cache=True)
+def train_table(positions, loads, seg_a, seg_b, seg_dx, seg_n, seg_off, tab_phi, tab_dphi,
+                tab_ddphi):
+    """The train's modal forcing as a function of its position, tabulated once for every speed.
+
+    With the first axle at ``x`` (``x = V t``), ``G_i(x) = sum_k P_k phi_i(x - d_k) / M_i``, and
+    the forcing of a passage at speed ``V`` is ``f_i = G_i``, ``f_i' = V G_i'``,
+    ``f_i'' = V^2 G_i''``. ``G`` is smooth between the positions where an axle crosses a support
+    (``d_k + x_s``: the pieces, whose ends are the passage's events); each piece is cut into equal
+    cells of at most :data:`_TRAIN_CELLS` cells of the shape table, its nodes hold ``G``, ``G'``,
+    ``G''`` summed from the shape table (one-sided at the piece's ends) and the cells are read by
+    quintic Hermite polynomials (error ``(k dx)^6 / 46080 = 2e-11`` of the forcing at
+    ``k dx = 0.1``). Positions closer than ``1e-9`` of a cell are one event.
+
+    Returns ``(tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf)``: the pieces' ends (pieces + 1)
+    [m], per piece its cell [m], cell count and first node; per node and mode ``G``, ``G'``,
+    ``G''``."""
+    M = tab_phi.shape[1]
+    n_sup = seg_a.size + 1
+    xs = np.empty(positions.size * n_sup)
+    for k in range(positions.size):
+        for s in range(n_sup):
+            xs[k * n_sup + s] = positions[k] + (seg_a[s] if s < seg_a.size else seg_b[seg_b.size - 1])
+    xs = np.sort(xs)
+    dx_max = _TRAIN_CELLS * seg_dx.min()
+    tiny = 1e-9 * dx_max
+    bx = np.empty(xs.size + 1)
+    nb = 0
+    for x in xs:
+        if nb == 0 or x > bx[nb - 1] + tiny:
+            bx[nb] = x
+            nb += 1
+    if nb < 2:  # no axle: one empty piece over the structure
+        bx[0] = seg_a[0]
+        bx[1] = seg_b[seg_b.size - 1]
+        nb = 2
+    npc = nb - 1
+    tr_x = bx[:nb].copy()
+    tr_dx = np.empty(npc)
+    tr_n = np.empty(npc, dtype=np.int64)
+    tr_off = np.empty(npc, dtype=np.int64)
+    nodes = 0
+    for p in range(npc):
+        n = max(1, int(math.ceil((tr_x[p + 1] - tr_x[p]) / dx_max - 1e-9)))
+        tr_n[p] = n
+        tr_dx[p] = (tr_x[p + 1] - tr_x[p]) / n
+        tr_off[p] = nodes
+        nodes += n + 1
+    tr_f = np.zeros((nodes, M))
+    tr_df = np.zeros((nodes, M))
+    tr_ddf = np.zeros((nodes, M))
+    F = np.zeros((3, M))
+    first = 0
+    for p in range(npc):
+        xm = 0.5 * (tr_x[p] + tr_x[p + 1])
+        for c in range(tr_n[p] + 1):
+            x = tr_x[p + 1] if c == tr_n[p] else tr_x[p] + c * tr_dx[p]
+            first = _forcing(x, xm, 1.0, positions, loads, first, seg_a, seg_b, seg_dx, seg_n,
+                             seg_off, tab_phi, tab_dphi, tab_ddphi, 0, F)
+            for i in range(M):
+                tr_f[tr_off[p] + c, i] = F[0, i]
+                tr_df[tr_off[p] + c, i] = F[1, i]
+                tr_ddf[tr_off[p] + c, i] = F[2, i]
+    return tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf
+
+
 @njit(cache=True, _nrt=False)
-def _forcing_ends(at_event, t0, t1, speed, positions, loads, first, seg_a, seg_b, seg_dx, seg_n,
-                  seg_off, tab_phi, tab_dphi, tab_ddphi, F0, F1):
-    """The forcing at both ends of ``[t0, t1]`` into ``F0``, ``F1`` (:func:`_forcing`, each axle on
-    its segment at mid-interval); returns the updated first axle. Where ``t0`` is no event the
-    previous interval's end values are this start's (the same axles on the same segments at the
-    same instant: the same numbers) and only the end is evaluated."""
+def _table_forcing(t, tm, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, i0, F):
+    """``F[0, i], F[1, i], F[2, i]``, modes ``i >= i0``: the forcing at ``t`` and its first two time
+    derivatives read from the train's table (:func:`train_table`) on the piece that holds the
+    train at ``tm`` (one-sided values at an event); zero before the first axle enters and after
+    the last one leaves."""
+    M = F.shape[1]
+    for i in range(i0, M):
+        F[0, i] = 0.0
+        F[1, i] = 0.0
+        F[2, i] = 0.0
+    npc = tr_dx.size
+    xm = speed * tm
+    if xm < tr_x[0] or xm >= tr_x[npc]:
+        return
+    lo = 0
+    hi = npc - 1
+    while lo < hi:  # the last piece starting at or before xm
+        mid = (lo + hi + 1) // 2
+        if tr_x[mid] <= xm:
+            lo = mid
+        else:
+            hi = mid - 1
+    dx = tr_dx[lo]
+    u = (speed * t - tr_x[lo]) / dx
+    c = int(u)
+    if c < 0:
+        c = 0
+    elif c > tr_n[lo] - 1:
+        c = tr_n[lo] - 1
+    _add_cell(u - c, dx, 1.0, speed, tr_f, tr_df, tr_ddf, tr_off[lo] + c, i0, F)
+
+
+@njit(cache=True, _nrt=False)
+def _forcing_ends(at_event, t0, t1, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, F0, F1):
+    """The forcing at both ends of ``[t0, t1]`` into ``F0``, ``F1`` (:func:`_table_forcing`, on the
+    piece holding the train at mid-interval). Where ``t0`` is no event the previous interval's end
+    values are this start's (the same piece at the same instant: the same numbers) and only the
+    end is evaluated."""
     tm = 0.5 * (t0 + t1)
     if at_event:
-        _forcing(t0, tm, speed, positions, loads, first, seg_a, seg_b, seg_dx, seg_n, seg_off,
-                 tab_phi, tab_dphi, tab_ddphi, 0, F0)
+        _table_forcing(t0, tm, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, 0, F0)
     else:
         for j in range(3):
             for i in range(F0.shape[1]):
                 F0[j, i] = F1[j, i]
-    return _forcing(t1, tm, speed, positions, loads, first, seg_a, seg_b, seg_dx, seg_n, seg_off,
-                    tab_phi, tab_dphi, tab_ddphi, 0, F1)
+    _table_forcing(t1, tm, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, 0, F1)
 
 
 @njit(cache=True, _nrt=False)
@@ -381,16 +493,14 @@ def _derivatives(q, qd, f, fd, fdd, w, z, A, i):
 
 
 @njit(cache=True, _nrt=False)
-def _advance(at_event, tc, t1, how, speed, positions, loads, first, seg_a, seg_b, seg_dx, seg_n,
-             seg_off, tab_phi, tab_dphi, tab_ddphi, w, z, wd, Eu, R, q, qd, F0, F1, cf, pp, A0, A1,
-             pv, ob):
+def _advance(at_event, tc, t1, how, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, w, z,
+             wd, Eu, R, q, qd, F0, F1, cf, pp, A0, A1, pv, ob):
     """One interval ``[tc, t1]`` of the exact recurrence: forcing at its ends, its quintic and
     particular solution (``cf``, ``pp``), modal derivatives at the start (``A0``, right-hand
     limits) and the end (``A1``, left-hand limits) and the rows there (``pv``, ``ob``). ``how``
-    as in :func:`_poly_state`. The state ``q, qd`` is left at the start; returns the first axle."""
+    as in :func:`_poly_state`. The state ``q, qd`` is left at the start."""
     h = t1 - tc
-    first = _forcing_ends(at_event, tc, t1, speed, positions, loads, first, seg_a, seg_b, seg_dx,
-                          seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, F0, F1)
+    _forcing_ends(at_event, tc, t1, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, F0, F1)
     _poly_coefficients(h, F0, F1, w, z, cf, pp, 0)
     for i in range(w.size):
         _derivatives(q[i], qd[i], F0[0, i], F0[1, i], F0[2, i], w, z, A0, i)
@@ -398,7 +508,6 @@ def _advance(at_event, tc, t1, how, speed, positions, loads, first, seg_a, seg_b
         _derivatives(qq, qv, F1[0, i], F1[1, i], F1[2, i], w, z, A1, i)
     _rows_obs(R, A0, pv)
     _rows_obs(R, A1, ob)
-    return first
 
 
 @njit(cache=True, _nrt=False)
@@ -462,18 +571,6 @@ def _candidates(h, pv, ob, n_out, R, mx, hm, arg, S, nst, q0, qd0, cf, pp, toff,
 
 
 @njit(cache=True)
-def _events(positions, speed, seg_a, seg_b):
-    """Sorted times [s] of every axle over every segment end."""
-    n_sup = seg_a.size + 1
-    ev = np.empty(positions.size * n_sup)
-    for k in range(positions.size):
-        for s in range(n_sup):
-            xs = seg_a[s] if s < seg_a.size else seg_b[seg_b.size - 1]
-            ev[k * n_sup + s] = (positions[k] + xs) / speed
-    return np.sort(ev)
-
-
-@njit(cache=True)
 def _damped(w, z):
     """Damped circular frequencies ``omega sqrt(1 - zeta^2)``."""
     wd = np.empty(w.size)
@@ -498,9 +595,9 @@ def general_steps(speed, t_end, h_force_vl, f_free, spp):
 
 
 @njit(cache=True, _nrt=False)
-def _grid_pass(speed, positions, loads, w, z, wd, R, n_out, seg_a, seg_b, seg_dx, seg_n, seg_off,
-               tab_phi, tab_dphi, tab_ddphi, ev, t_end, n_steps, Eu, q, qd, F0, F1, cf, pp, A0, A1,
-               pv, ob, mx, hm, arg, S, rec_every, rec):
+def _grid_pass(speed, w, z, wd, R, n_out, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, ev,
+               t_end, n_steps, Eu, q, qd, F0, F1, cf, pp, A0, A1, pv, ob, mx, hm, arg, S, rec_every,
+               rec):
     """The loop of :func:`general_passage` (no allocation: compiled without reference counting,
     whose atomic operations on every array handed to a helper were a third of a passage);
     returns the count of stored candidates."""
@@ -508,7 +605,6 @@ def _grid_pass(speed, positions, loads, w, z, wd, R, n_out, seg_a, seg_b, seg_dx
     dt = t_end / n_steps
     tiny = 1e-9 * dt
     nst = 0
-    first = 0
     ie = 0
     tc = 0.0
     for j in range(n_steps):
@@ -525,9 +621,8 @@ def _grid_pass(speed, positions, loads, w, z, wd, R, n_out, seg_a, seg_b, seg_dx
                 t1 = ev[ie]
             h = t1 - tc
             how = 1 if abs(h - dt) <= 1e-9 * dt else 2
-            first = _advance(at_event, tc, t1, how, speed, positions, loads, first, seg_a, seg_b,
-                             seg_dx, seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, w, z, wd, Eu, R,
-                             q, qd, F0, F1, cf, pp, A0, A1, pv, ob)
+            _advance(at_event, tc, t1, how, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf,
+                     w, z, wd, Eu, R, q, qd, F0, F1, cf, pp, A0, A1, pv, ob)
             nst = _candidates(h, pv, ob, n_out, R, mx, hm, arg, S, nst, q, qd, cf, pp, 0.0, h,
                               w, z, wd)
             for i in range(M):
@@ -542,22 +637,15 @@ def _grid_pass(speed, positions, loads, w, z, wd, R, n_out, seg_a, seg_b, seg_dx
 
 
 @njit(cache=True)
-def general_passage(speed, positions, loads, omegas, zetas, R, n_out, seg_a, seg_b, seg_dx, seg_n,
-                    seg_off, tab_phi, tab_dphi, tab_ddphi, t_end, n_steps, rec_every, rec, res):
-    """Maxima over one passage of the linear outputs ``R @ q``, any mode shapes, into ``res``.
-
-    ``R`` (rows, M): rows ``0 .. n_out - 1`` output points (deflection and acceleration), the
-    others twist rows; ``res`` as in :func:`sine_passage_maxima`. ``n_steps`` uniform steps over
-    ``[0, t_end]``, split at every axle crossing of every segment end; forcing quintic Hermite in
-    time between breakpoints, propagation exact (module docstring). When ``rec_every > 0``,
-    ``w`` and ``w''`` of row 0 at every ``rec_every``-th grid time are written to ``rec[:, 0:2]``.
-    """
+def _uniform_passage(speed, omegas, zetas, R, n_out, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf,
+                     t_end, n_steps, rec_every, rec, res):
+    """:func:`general_passage` on the train's forcing table (:func:`train_table`)."""
     M = omegas.size
     nr = R.shape[0]
     w = omegas
     z = zetas
     wd = _damped(w, z)
-    ev = _events(positions, speed, seg_a, seg_b)
+    ev = tr_x / speed
     dt = t_end / n_steps
     Eu = np.empty((M, 4))
     _transition(w, z, wd, dt, Eu)
@@ -575,9 +663,9 @@ def general_passage(speed, positions, loads, omegas, zetas, R, n_out, seg_a, seg
     hm = np.zeros(3)
     arg = np.zeros(2, dtype=np.int64)
     S = np.zeros((_STORE, 5 + _CW * M))
-    nst = _grid_pass(speed, positions, loads, w, z, wd, R, n_out, seg_a, seg_b, seg_dx, seg_n,
-                     seg_off, tab_phi, tab_dphi, tab_ddphi, ev, t_end, n_steps, Eu, q, qd, F0, F1,
-                     cf, pp, A0, A1, pv, ob, mx, hm, arg, S, rec_every, rec)
+    nst = _grid_pass(speed, w, z, wd, R, n_out, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, ev,
+                     t_end, n_steps, Eu, q, qd, F0, F1, cf, pp, A0, A1, pv, ob, mx, hm, arg, S,
+                     rec_every, rec)
     nst = _prune(S, nst, hm)
     _poly_flush(S, nst, w, z, wd, R, mx, arg)
     res[0] = mx[0]
@@ -585,6 +673,24 @@ def general_passage(speed, positions, loads, omegas, zetas, R, n_out, seg_a, seg
     res[2] = mx[2]
     res[3] = arg[0]
     res[4] = arg[1]
+
+
+@njit(cache=True)
+def general_passage(speed, positions, loads, omegas, zetas, R, n_out, seg_a, seg_b, seg_dx, seg_n,
+                    seg_off, tab_phi, tab_dphi, tab_ddphi, t_end, n_steps, rec_every, rec, res):
+    """Maxima over one passage of the linear outputs ``R @ q``, any mode shapes, into ``res``.
+
+    ``R`` (rows, M): rows ``0 .. n_out - 1`` output points (deflection and acceleration), the
+    others twist rows; ``res`` as in :func:`sine_passage_maxima`. ``n_steps`` uniform steps over
+    ``[0, t_end]``, split at every axle crossing of every segment end; forcing quintic Hermite in
+    time between breakpoints (from the train's table, :func:`train_table`), propagation exact
+    (module docstring). When ``rec_every > 0``, ``w`` and ``w''`` of row 0 at every
+    ``rec_every``-th grid time are written to ``rec[:, 0:2]``.
+    """
+    tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf = train_table(
+        positions, loads, seg_a, seg_b, seg_dx, seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi)
+    _uniform_passage(speed, omegas, zetas, R, n_out, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf,
+                     t_end, n_steps, rec_every, rec, res)
 
 
 @njit(cache=True, _nrt=False)
@@ -603,12 +709,11 @@ def _amplitude(h, q0, qd0, pp, w, z, wd, i):
 
 
 @njit(cache=True, _nrt=False)
-def _high_modes(tc, h, ns, how, Es, i0, speed, positions, loads, first, seg_a, seg_b, seg_dx,
-                seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, w, z, wd, q, qd, F0, F1, Fa, Fb, cfs,
-                pps, amp, A1):
+def _high_modes(tc, h, ns, how, Es, i0, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, w,
+                z, wd, q, qd, F0, F1, Fa, Fb, cfs, pps, amp, A1):
     """Modes ``i >= i0`` over ``[tc, tc + h]`` in ``ns`` equal sub-intervals, each under the quintic
-    of its own ends' forcing (the interval is longer than their forcing step; the same axles on
-    the same segments throughout: no event inside). Their amplitudes, the largest over the
+    of its own ends' forcing (the interval is longer than their forcing step; the same piece of the
+    train's table throughout: no event inside). Their amplitudes, the largest over the
     sub-intervals (:func:`_amplitude`), go to ``amp``; their end derivatives to ``A1`` (from the
     end forcing ``F1``). ``how`` 1: ``Es`` is the transition over ``h / ns``. ``q, qd``: the start."""
     M = w.size
@@ -628,8 +733,8 @@ def _high_modes(tc, h, ns, how, Es, i0, speed, positions, loads, first, seg_a, s
                 for i in range(i0, M):
                     Fb[j, i] = F1[j, i]
         else:
-            _forcing(tc + m * hs, tm, speed, positions, loads, first, seg_a, seg_b, seg_dx, seg_n,
-                     seg_off, tab_phi, tab_dphi, tab_ddphi, i0, Fb)
+            _table_forcing(tc + m * hs, tm, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf,
+                           i0, Fb)
         _poly_coefficients(hs, Fa, Fb, w, z, cfs, pps, i0)
         for i in range(i0, M):
             a0, a2 = _amplitude(hs, A1[i, 0], A1[i, 1], pps, w, z, wd, i)
@@ -697,9 +802,8 @@ def _interval_bound(h, q0, qd0, pp, A0, A1, R, n_out, low, w, z, wd, amp, bnd, i
 
 
 @njit(cache=True, _nrt=False)
-def _refine(t0, t1, q0, qd0, first, h_f, h_s, speed, positions, loads, seg_a, seg_b, seg_dx, seg_n,
-            seg_off, tab_phi, tab_dphi, tab_ddphi, w, z, wd, Eu, R, n_out, F0, F1, cf, pp, A0,
-            A1, pv, ob, mx, hm, arg, S, nst):
+def _refine(t0, t1, q0, qd0, h_f, h_s, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, w, z,
+            wd, Eu, R, n_out, F0, F1, cf, pp, A0, A1, pv, ob, mx, hm, arg, S, nst):
     """Sample a kept interval ``[t0, t1]`` (no event inside; start state ``q0, qd0``, overwritten)
     in equal pieces of at most ``h_s`` (the forcing's step of every mode), each under the quintic
     of its ends' forcing, every ``h_f`` or less on the exact solution, and search every
@@ -709,16 +813,14 @@ def _refine(t0, t1, q0, qd0, first, h_f, h_s, speed, positions, loads, seg_a, se
     npc = max(1, int(math.ceil(h / h_s - 1e-9)))
     hp = h / npc
     tm = 0.5 * (t0 + t1)
-    _forcing(t0, tm, speed, positions, loads, first, seg_a, seg_b, seg_dx, seg_n, seg_off,
-             tab_phi, tab_dphi, tab_ddphi, 0, F1)
+    _table_forcing(t0, tm, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, 0, F1)
     for pc in range(npc):
         ta = t0 + pc * hp
         tb = t1 if pc == npc - 1 else t0 + (pc + 1) * hp
         for j in range(3):
             for i in range(M):
                 F0[j, i] = F1[j, i]
-        _forcing(tb, tm, speed, positions, loads, first, seg_a, seg_b, seg_dx, seg_n, seg_off,
-                 tab_phi, tab_dphi, tab_ddphi, 0, F1)
+        _table_forcing(tb, tm, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, 0, F1)
         hpc = tb - ta
         _poly_coefficients(hpc, F0, F1, w, z, cf, pp, 0)
         for i in range(M):
@@ -745,10 +847,9 @@ def _refine(t0, t1, q0, qd0, first, h_f, h_s, speed, positions, loads, seg_a, se
 
 
 @njit(cache=True, _nrt=False)
-def _coarse_pass(speed, positions, loads, w, z, wd, R, n_out, low, i0, h_hi, ns_reg, seg_a, seg_b,
-                 seg_dx, seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, ev, t_end, n_c, h_f, Eu, Es,
-                 q, qd, F0, F1, Fa, Fb, cf, pp, cfs, pps, A0, A1, amp, pv, ob, mx, hm, arg, S, bnd,
-                 Tq, Tv, Tt, Tf, Tb):
+def _coarse_pass(speed, w, z, wd, R, n_out, low, i0, h_hi, ns_reg, tr_x, tr_dx, tr_n, tr_off, tr_f,
+                 tr_df, tr_ddf, ev, t_end, n_c, h_f, Eu, Es, q, qd, F0, F1, Fa, Fb, cf, pp, cfs, pps,
+                 A0, A1, amp, pv, ob, mx, hm, arg, S, bnd, Tq, Tv, Tt, Tb):
     """Pass 1 of :func:`general_passage_maxima` on the coarse grid: samples, candidates of the
     short intervals, bounds and start states of the others (``Tq`` ... ``Tb``); returns
     ``(kept intervals, stored candidates)``. The modes from ``i0`` on (the high ones) are advanced
@@ -759,7 +860,6 @@ def _coarse_pass(speed, positions, loads, w, z, wd, R, n_out, low, i0, h_hi, ns_
     tiny = 1e-9 * h_f
     n_iv = 0
     nst = 0
-    first = 0
     ie = 0
     tc = 0.0
     for j in range(n_c):
@@ -773,11 +873,9 @@ def _coarse_pass(speed, positions, loads, w, z, wd, R, n_out, low, i0, h_hi, ns_
             if ie < ev.size and ev[ie] < t1g - tiny:
                 t1 = ev[ie]
             h = t1 - tc
-            first0 = first
             how = 1 if abs(h - dt) <= 1e-9 * dt else 2
-            first = _advance(at_event, tc, t1, how, speed, positions, loads, first, seg_a, seg_b,
-                             seg_dx, seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, w, z, wd, Eu, R,
-                             q, qd, F0, F1, cf, pp, A0, A1, pv, ob)
+            _advance(at_event, tc, t1, how, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf,
+                     w, z, wd, Eu, R, q, qd, F0, F1, cf, pp, A0, A1, pv, ob)
             if h <= h_f * (1.0 + 1e-9):
                 nst = _candidates(h, pv, ob, n_out, R, mx, hm, arg, S, nst, q, qd, cf, pp, 0.0, h,
                                   w, z, wd)
@@ -786,9 +884,8 @@ def _coarse_pass(speed, positions, loads, w, z, wd, R, n_out, low, i0, h_hi, ns_
                 ns = max(1, int(math.ceil(h / h_hi - 1e-9))) if i0 < M else 1
                 if ns > 1:
                     how_s = 1 if how == 1 and ns == ns_reg else 2
-                    _high_modes(tc, h, ns, how_s, Es, i0, speed, positions, loads, first0, seg_a,
-                                seg_b, seg_dx, seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, w, z,
-                                wd, q, qd, F0, F1, Fa, Fb, cfs, pps, amp, A1)
+                    _high_modes(tc, h, ns, how_s, Es, i0, speed, tr_x, tr_dx, tr_n, tr_off, tr_f,
+                                tr_df, tr_ddf, w, z, wd, q, qd, F0, F1, Fa, Fb, cfs, pps, amp, A1)
                     _rows_obs(R, A1, ob)
                     i_hi = i0
                 _take_samples(pv, ob, n_out, mx, hm, arg)
@@ -798,7 +895,6 @@ def _coarse_pass(speed, positions, loads, w, z, wd, R, n_out, low, i0, h_hi, ns_
                     Tv[n_iv, i] = qd[i]
                 Tt[n_iv, 0] = tc
                 Tt[n_iv, 1] = t1
-                Tf[n_iv] = first0
                 for k in range(3):
                     Tb[n_iv, k] = bnd[k]
                 n_iv += 1
@@ -810,9 +906,9 @@ def _coarse_pass(speed, positions, loads, w, z, wd, R, n_out, low, i0, h_hi, ns_
 
 
 @njit(cache=True, _nrt=False)
-def _refine_pass(order, n_iv, nst, h_f, h_s, speed, positions, loads, w, z, wd, R, n_out, seg_a, seg_b,
-                 seg_dx, seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, Eu, q0, qd0, F0, F1, cf, pp,
-                 A0, A1, pv, ob, mx, hm, arg, S, Tq, Tv, Tt, Tf, Tb):
+def _refine_pass(order, n_iv, nst, h_f, h_s, speed, w, z, wd, R, n_out, tr_x, tr_dx, tr_n, tr_off,
+                 tr_f, tr_df, tr_ddf, Eu, q0, qd0, F0, F1, cf, pp, A0, A1, pv, ob, mx, hm, arg, S,
+                 Tq, Tv, Tt, Tb):
     """Pass 2 of :func:`general_passage_maxima`: the kept intervals in the given ``order``,
     refined where their bound reaches the margin of the estimates; returns the store's count."""
     M = w.size
@@ -827,18 +923,18 @@ def _refine_pass(order, n_iv, nst, h_f, h_s, speed, positions, loads, w, z, wd, 
         for i in range(M):
             q0[i] = Tq[j, i]
             qd0[i] = Tv[j, i]
-        nst = _refine(Tt[j, 0], Tt[j, 1], q0, qd0, Tf[j], h_f, h_s, speed, positions, loads, seg_a,
-                      seg_b, seg_dx, seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, w, z, wd, Eu, R,
-                      n_out, F0, F1, cf, pp, A0, A1, pv, ob, mx, hm, arg, S, nst)
+        nst = _refine(Tt[j, 0], Tt[j, 1], q0, qd0, h_f, h_s, speed, tr_x, tr_dx, tr_n, tr_off, tr_f,
+                      tr_df, tr_ddf, w, z, wd, Eu, R, n_out, F0, F1, cf, pp, A0, A1, pv, ob, mx, hm,
+                      arg, S, nst)
     return nst
 
 
 @njit(cache=True)
-def general_passage_maxima(speed, positions, loads, omegas, zetas, R, n_out, seg_a, seg_b, seg_dx,
-                           seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, t_end, mode_steps, spp,
-                           res):
+def general_passage_maxima(speed, omegas, zetas, R, n_out, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df,
+                           tr_ddf, t_end, mode_steps, spp, res):
     """Maxima over one passage of the linear outputs ``R @ q``, any mode shapes, into ``res``
-    (as :func:`general_passage`), sampled finely only where the maxima may be.
+    (as :func:`general_passage`), sampled finely only where the maxima may be; the forcing read
+    from the train's table (:func:`train_table`).
 
     ``mode_steps[i]`` [m]: the distance the train may travel in one step of mode ``i``'s forcing
     (its own wavenumber ``k_i``, ``(k_i V h)^6 / 46080`` at the forcing tolerance). Fine step
@@ -886,12 +982,12 @@ def general_passage_maxima(speed, positions, loads, omegas, zetas, R, n_out, seg
     n_c = general_steps(speed, t_end, _COARSE_FORCING * h_low, f_low, spp)
     if n_f < _SPLIT * n_c:
         rec = np.zeros((1, 2))
-        general_passage(speed, positions, loads, omegas, zetas, R, n_out, seg_a, seg_b, seg_dx,
-                        seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, t_end, n_f, 0, rec, res)
+        _uniform_passage(speed, omegas, zetas, R, n_out, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df,
+                         tr_ddf, t_end, n_f, 0, rec, res)
         return
     h_f = t_end / n_f
     wd = _damped(w, z)
-    ev = _events(positions, speed, seg_a, seg_b)
+    ev = tr_x / speed
     dt = t_end / n_c
     Eu = np.empty((M, 4))
     _transition(w, z, wd, dt, Eu)
@@ -918,16 +1014,15 @@ def general_passage_maxima(speed, positions, loads, omegas, zetas, R, n_out, seg
     arg = np.zeros(2, dtype=np.int64)
     S = np.zeros((_STORE, 5 + _CW * M))
     nmax = n_c + ev.size + 2
-    Tq = np.empty((nmax, M))  # kept intervals: start state, times, first axle, bounds
+    Tq = np.empty((nmax, M))  # kept intervals: start state, times, bounds
     Tv = np.empty((nmax, M))
     Tt = np.empty((nmax, 2))
-    Tf = np.empty(nmax, dtype=np.int64)
     Tb = np.empty((nmax, 3))
     bnd = np.zeros(3)
-    n_iv, nst = _coarse_pass(speed, positions, loads, w, z, wd, R, n_out, low, i0, h_hi / speed,
-                             ns_reg, seg_a, seg_b, seg_dx, seg_n, seg_off, tab_phi, tab_dphi,
-                             tab_ddphi, ev, t_end, n_c, h_f, Eu, Es, q, qd, F0, F1, Fa, Fb, cf, pp,
-                             cfs, pps, A0, A1, amp, pv, ob, mx, hm, arg, S, bnd, Tq, Tv, Tt, Tf, Tb)
+    n_iv, nst = _coarse_pass(speed, w, z, wd, R, n_out, low, i0, h_hi / speed, ns_reg, tr_x, tr_dx,
+                             tr_n, tr_off, tr_f, tr_df, tr_ddf, ev, t_end, n_c, h_f, Eu, Es, q, qd,
+                             F0, F1, Fa, Fb, cf, pp, cfs, pps, A0, A1, amp, pv, ob, mx, hm, arg, S,
+                             bnd, Tq, Tv, Tt, Tb)
     # branch and bound: the kept intervals by descending bound relative to the estimates
     key = np.empty(n_iv)
     for j in range(n_iv):
@@ -937,9 +1032,9 @@ def general_passage_maxima(speed, positions, loads, omegas, zetas, R, n_out, seg
                 kmax = max(kmax, Tb[j, k] / hm[k] if hm[k] > 0.0 else 1e300)
         key[j] = -kmax
     order = np.argsort(key)
-    nst = _refine_pass(order, n_iv, nst, h_f, h_all / speed, speed, positions, loads, w, z, wd, R, n_out, seg_a,
-                       seg_b, seg_dx, seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, Eu, q, qd, F0,
-                       F1, cf, pp, A0, A1, pv, ob, mx, hm, arg, S, Tq, Tv, Tt, Tf, Tb)
+    nst = _refine_pass(order, n_iv, nst, h_f, h_all / speed, speed, w, z, wd, R, n_out, tr_x,
+                       tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, Eu, q, qd, F0, F1, cf, pp, A0, A1,
+                       pv, ob, mx, hm, arg, S, Tq, Tv, Tt, Tb)
     nst = _prune(S, nst, hm)
     _poly_flush(S, nst, w, z, wd, R, mx, arg)
     res[0] = mx[0]
@@ -950,24 +1045,26 @@ def general_passage_maxima(speed, positions, loads, omegas, zetas, R, n_out, seg
 
 
 @njit(cache=True)
-def _general_one(s, speeds, positions, loads, omegas, zetas, R, n_out, seg_a, seg_b, seg_dx, seg_n,
-                 seg_off, tab_phi, tab_dphi, tab_ddphi, tail, mode_steps, f_free, spp, out):
+def _general_one(s, speeds, omegas, zetas, R, n_out, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf,
+                 extent, tail, mode_steps, spp, out):
     V = speeds[s]
-    t_end = (positions[positions.size - 1] + seg_b[seg_b.size - 1]) / V + tail
-    general_passage_maxima(V, positions, loads, omegas, zetas, R, n_out, seg_a, seg_b, seg_dx,
-                           seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, t_end, mode_steps, spp,
-                           out[s])
+    t_end = extent / V + tail
+    general_passage_maxima(V, omegas, zetas, R, n_out, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df,
+                           tr_ddf, t_end, mode_steps, spp, out[s])
 
 
 @njit(cache=True, parallel=True)
 def general_sweep_parallel(speeds, positions, loads, omegas, zetas, R, n_out, seg_a, seg_b, seg_dx,
                            seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, tail, mode_steps, f_free,
                            spp, out):
-    """Passage maxima at every speed, any mode shapes (threads over speeds)."""
+    """Passage maxima at every speed, any mode shapes (threads over speeds; the train's forcing
+    table built once for all of them)."""
+    tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf = train_table(
+        positions, loads, seg_a, seg_b, seg_dx, seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi)
+    extent = positions[positions.size - 1] + seg_b[seg_b.size - 1]
     for s in prange(speeds.size):
-        _general_one(s, speeds, positions, loads, omegas, zetas, R, n_out, seg_a, seg_b, seg_dx,
-                     seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, tail, mode_steps, f_free, spp,
-                     out)
+        _general_one(s, speeds, omegas, zetas, R, n_out, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df,
+                     tr_ddf, extent, tail, mode_steps, spp, out)
 
 
 @njit(cache=True)
@@ -975,7 +1072,9 @@ def general_sweep_serial(speeds, positions, loads, omegas, zetas, R, n_out, seg_
                          seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, tail, mode_steps, f_free,
                          spp, out):
     """As :func:`general_sweep_parallel`, on the calling thread."""
+    tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf = train_table(
+        positions, loads, seg_a, seg_b, seg_dx, seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi)
+    extent = positions[positions.size - 1] + seg_b[seg_b.size - 1]
     for s in range(speeds.size):
-        _general_one(s, speeds, positions, loads, omegas, zetas, R, n_out, seg_a, seg_b, seg_dx,
-                     seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, tail, mode_steps, f_free, spp,
-                     out)
+        _general_one(s, speeds, omegas, zetas, R, n_out, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df,
+                     tr_ddf, extent, tail, mode_steps, spp, out)
