@@ -18,6 +18,7 @@ trains, 100-420 km/h. Every ratio is measured in the same process:
   scipy ``solve_ivp`` (DOP853, rtol 1e-11) on the same modal equations: time and maxima.
 
 Usage: ``python benchmarks/bench_moving_loads.py [--every 1] [--modes 1 3 10] [--skip-accuracy] [--reference-dir DIR]``
+(``--before-after COMMIT``: only the library's kernels against those of ``COMMIT``, time and maxima).
 """
 
 from __future__ import annotations
@@ -55,30 +56,60 @@ BEFORE_NEST_COMMIT = "7f0d435"
 """The two-pass sine kernel before the lazy twist rows and the nested refinement."""
 
 
+SINE_KERNELS = {"_sine_load_kernels": "_moving_loads_kernels"}
+"""Kernel modules under their names before a rename (tried when the new name is not in a commit)."""
+
+
+def _git_source(commit, name):
+    """``solvers/<name>.py`` at ``commit`` (its name before a rename if needed), or None."""
+    for n in (name, SINE_KERNELS.get(name)):
+        if n is None:
+            continue
+        try:
+            return subprocess.run(
+                ["git", "-C", HERE, "show", f"{commit}:src/trainbridge/solvers/{n}.py"],
+                capture_output=True, check=True, text=True).stdout
+        except (OSError, subprocess.CalledProcessError):
+            continue
+    return None
+
+
 def _kernels_from_git(commit, name, cache=True):
-    """The kernel module ``solvers/<name>.py`` of ``commit``, compiled from git (None when git
-    or the commit is missing); ``cache=False`` compiles it without numba's on-disk cache."""
-    try:
-        src = subprocess.run(
-            ["git", "-C", HERE, "show", f"{commit}:src/trainbridge/solvers/{name}.py"],
-            capture_output=True, check=True, text=True).stdout
-    except (OSError, subprocess.CalledProcessError):
+    """The kernel module ``solvers/<name>.py`` of ``commit``, compiled from git with the modules it
+    imports from ``solvers/`` at the same commit (a package of its own in a temporary folder; None
+    when git or the commit is missing); ``cache=False`` compiles it without numba's on-disk cache."""
+    import re
+
+    src = _git_source(commit, name)
+    if src is None:
         return None
-    src = src.replace("from ._extrema_kernels", "from trainbridge.solvers._extrema_kernels")
-    if not cache:
-        src = src.replace("cache=True", "cache=False")
-    path = os.path.join(tempfile.mkdtemp(), f"{name.strip('_')}_{commit}.py")
-    with open(path, "w") as fh:
-        fh.write(src)
-    spec = importlib.util.spec_from_file_location(f"{name.strip('_')}_{commit}", path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    pkg = f"kernels_{commit}_{name.strip('_')}"
+    folder = os.path.join(tempfile.mkdtemp(), pkg)
+    os.makedirs(folder)
+    open(os.path.join(folder, "__init__.py"), "w").close()
+    todo, done = [(name, src)], set()
+    while todo:
+        mod, text = todo.pop()
+        done.add(mod)
+        for dep in re.findall(r"^from \.(\w+) import", text, flags=re.M):
+            if dep not in done:
+                dep_src = _git_source(commit, dep)
+                if dep_src is not None:
+                    todo.append((dep, dep_src))
+        if not cache:
+            text = text.replace("cache=True", "cache=False")
+        with open(os.path.join(folder, f"{mod}.py"), "w") as fh:
+            fh.write(text)
+    sys.path.insert(0, os.path.dirname(folder))
+    try:
+        return importlib.import_module(f"{pkg}.{name}")
+    finally:
+        sys.path.pop(0)
 
 
 def old_kernels(commit=OLD_COMMIT):
     """The sine kernels of ``commit``, compiled from git (None when unavailable)."""
-    return _kernels_from_git(commit, "_moving_loads_kernels")
+    return _kernels_from_git(commit, "_sine_load_kernels")
 
 
 def old_general_kernels(commit=OLD_GENERAL_COMMIT):
@@ -412,6 +443,75 @@ def any_structure():
     print(f"maxima against solve_ivp (9 passages): {100 * min(errs):+.5f} % to {100 * max(errs):+.5f} %")
 
 
+def _sweep_through(sine, general, structure, train, speeds, rows, twist):
+    """``sweep_outputs`` with the kernel modules ``sine`` and ``general`` in place of the library's."""
+    saved = ml._get_kernels, ml._get_general_kernels
+    ml._get_kernels, ml._get_general_kernels = (lambda: sine), (lambda: general)
+    try:
+        return ml.sweep_outputs(structure, train, speeds, rows, twist)
+    finally:
+        ml._get_kernels, ml._get_general_kernels = saved
+
+
+def before_after(commit, rounds=3):
+    """The library's kernels against those of ``commit`` (compiled from git without cache) on the
+    same sweeps in this process: CPU time per passage on one thread after a first (compiling) run,
+    best of ``rounds`` interleaved, and the largest relative difference of the five outputs."""
+    import numba
+
+    from trainbridge.io.case import parse_case
+    from trainbridge.solvers.shapes import output_matrix, twist_rows
+
+    sine_old = old_kernels(commit)
+    general_old = _kernels_from_git(commit, "_general_load_kernels", cache=False)
+    sine_new, general_new = ml._get_kernels(), ml._get_general_kernels()
+    print(f"\n## kernels before ({commit}) and after, one thread, CPU time per passage (best of "
+          f"{rounds} interleaved, after a first run); 10 HSLM-A x 100-420 km/h every 10 km/h, midspan")
+    print("| structure | before | after | after / before | max rel. diff of the maxima | "
+          "outputs not bit-identical |")
+    print("|---|---|---|---|---|---|")
+    c = parse_case({"bridge": {"span": 25.0, "mass_per_length": 22000.0, "frequency": 6.0, "damping": 0.01,
+                               "modes": 2, "torsional_stiffness": 1.46e10, "polar_mass_moment": 112500.0,
+                               "torsion_modes": 2},
+                    "train": {"name": "hslm-a1", "model": "moving-loads", "eccentricity": 2.2},
+                    "speeds": {"values": [250.0]}})
+    sys.path.insert(0, HERE)
+    from bench_viaduct import viaduct  # noqa: E402
+
+    cases = [("25 m span, 1 mode", fig1(1), 12.5), ("25 m span, 10 modes", fig1(10), 12.5),
+             ("25 m deck, 2 + 2 modes, twist rows", c.bridge, None),
+             ("25 m span, 3 modes as numpy sines (general path)", SineShapes(fig1(3)), 12.5),
+             ("2 x 15 m, 4 exact modes (general path)", TwoSpans(15.0, 12000.0, 2.0e10, 4, 0.02), 7.5),
+             ("8 x 24 m viaduct, 16 modes (general path), midspan of span 1", viaduct(8), 12.0)]
+    v = np.arange(100.0, 420.1, 10.0) / 3.6
+    trains = [hslm_a(n) for n in range(1, 11)]
+    available = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        for label, st, x in cases:
+            rows = output_matrix(st, c.options) if x is None else st.shapes(np.array([x]))
+            twist = twist_rows(st) if x is None else None
+            runs = {"before": (sine_old, general_old), "after": (sine_new, general_new)}
+            got, best = {}, {}
+            for name, (ks, kg) in runs.items():
+                got[name] = np.array([_sweep_through(ks, kg, st, tr, v, rows, twist) for tr in trains])
+            for _ in range(rounds):
+                for name, (ks, kg) in runs.items():
+                    t0 = time.process_time()
+                    for tr in trains:
+                        _sweep_through(ks, kg, st, tr, v, rows, twist)
+                    t = (time.process_time() - t0) / (len(trains) * v.size)
+                    best[name] = min(best.get(name, math.inf), t)
+            a, b = got["after"][..., :3], got["before"][..., :3]
+            diff = float(np.max(np.abs(a - b) / np.maximum(np.abs(b), 1e-300)))
+            differ = int(np.sum(got["after"] != got["before"]))
+            print(f"| {label} | {1e3 * best['before']:.3f} ms | {1e3 * best['after']:.3f} ms | "
+                  f"{best['after'] / best['before']:.3f} | {diff:.1e} | {differ} of {got['after'].size} |")
+            sys.stdout.flush()
+    finally:
+        numba.set_num_threads(available)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--every", type=float, default=1.0, help="km/h between speeds of the accuracy envelope")
@@ -421,8 +521,12 @@ def main():
                     "and reads them back (the 1 km/h envelopes take 3 to 20 minutes of one core)")
     ap.add_argument("--only", choices=("cost", "torsion", "accuracy"), help="run one part only")
     ap.add_argument("--cost-every", type=float, default=10.0, help="km/h between speeds of the cost part")
+    ap.add_argument("--before-after", metavar="COMMIT", help="only compare the kernels with those of COMMIT")
     args = ap.parse_args()
     print(f"machine: {os.cpu_count()} cores; load average {os.getloadavg()[0]:.2f}")
+    if args.before_after:
+        before_after(args.before_after)
+        return
     old = old_kernels()
     one_pass = old_kernels(ONE_PASS_COMMIT)
     before = old_kernels(BEFORE_NEST_COMMIT)

@@ -58,9 +58,10 @@ def viaduct(n_spans: int) -> ContinuousBeam:
 
 
 def sweep_with(kernels, deck, train, speeds, x_out):
-    """Passage maxima ``(n_speeds, 5)`` at ``x_out`` of the general path run by ``kernels`` on one
-    thread (the library's own arguments: ``sweep_outputs`` without its dispatch)."""
-    rows = deck.shapes(np.array([x_out]))
+    """Passage maxima ``(n_speeds, 5)`` over the points ``x_out`` [m] (one or several) of the general
+    path run by ``kernels`` on one thread (the library's own arguments: ``sweep_outputs`` without
+    its dispatch)."""
+    rows = deck.shapes(np.atleast_1d(np.asarray(x_out, float)))
     keep = ml._active(rows)
     table = ml.shape_table(deck, keep)
     omegas = np.ascontiguousarray(np.asarray(deck.omegas, float)[keep])
@@ -69,7 +70,7 @@ def sweep_with(kernels, deck, train, speeds, x_out):
         np.ascontiguousarray(speeds, float), np.ascontiguousarray(train.positions, float),
         np.ascontiguousarray(train.loads, float), omegas,
         np.ascontiguousarray(np.asarray(deck.dampings, float)[keep]),
-        np.ascontiguousarray(rows[:, keep]), 1, *table.arrays(), 2.0 / deck.first_frequency,
+        np.ascontiguousarray(rows[:, keep]), rows.shape[0], *table.arrays(), 2.0 / deck.first_frequency,
         table.mode_steps, float(omegas.max() / (2 * math.pi)), SPP, out)
     return out
 
@@ -197,6 +198,21 @@ def main():
         sys.stdout.flush()
         kept[n_spans] = (deck, res["library"])
     n_ref = 8 if 8 in kept else args.spans[0]
+    deck = kept[n_ref][0]
+    print(f"\n## {n_ref} spans, several reading points in the same passages (one thread, CPU time per "
+          "passage)")
+    print("| reading points | rows | library [ms] | / one point | max of the envelope over them, "
+          "acceleration [m/s2] |")
+    print("|---|---|---|---|---|")
+    quarter = np.concatenate([SPAN * (j + np.array([0.25, 0.5, 0.75])) for j in range(n_ref)])
+    t_one = None
+    for label, xs in (("midspan of span 1", [x_out]),
+                      ("every midspan", SPAN * (np.arange(n_ref) + 0.5)),
+                      ("every midspan and quarter point", quarter)):
+        res, t = envelope(lambda tr, v: sweep_with(k_now, deck, tr, v, xs), trains, speeds)
+        t_one = t_one or t
+        print(f"| {label} | {len(xs)} | {1e3 * t:.2f} | {t / t_one:.2f} | {res[..., 1].max():.3f} |")
+        sys.stdout.flush()
     deck, (lib, t_lib) = kept[n_ref]
     print(f"\n## {n_ref} spans against solve_ivp (DOP853, rtol 1e-10) on the same modal equations")
     rng = np.random.default_rng(7)

@@ -1,6 +1,6 @@
 """numba kernels of the travelling-loads solver for any mode shapes (see
 :mod:`trainbridge.solvers.moving_loads`; the maxima follow the rules stated in
-:mod:`trainbridge.solvers._moving_loads_kernels`).
+:mod:`trainbridge.solvers._sine_load_kernels`).
 
 Between two samples (and events: every axle crossing every support, where the shapes have
 kinks and the forcing a slope jump) the modal force per unit modal mass ``f_i`` is replaced by
@@ -34,7 +34,9 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ._extrema_kernels import _MARGIN, _NEWTON, _SETTLED, _STORE, _hermite2
+from ._kernel_blocks import (MARGIN, NEWTON, STORE, damped_frequencies, fill_transitions,
+                             free_transition, hermite_bound, hermite_extrema, newton_take, prune,
+                             serial_and_parallel)
 
 _SHORT = 0.1
 """Any shapes: modes with ``omega h`` below this over an interval ``h`` are advanced by the Taylor
@@ -354,16 +356,6 @@ def _free(q0, qd0, w, z, wd, p0, p1, p2, p3, p4, p5, e11, e12, e21, e22, tau):
     return e11 * hq + e12 * hv + p, e21 * hq + e22 * hv + pd
 
 
-@njit(cache=True, inline="always")
-def _transition_at(w, z, wd, tau):
-    """The damped free transition ``(p11, p12, p21, p22)`` of one mode over ``tau`` (scalars)."""
-    e = math.exp(-z * w * tau)
-    c = math.cos(wd * tau)
-    s = math.sin(wd * tau)
-    r = z * w / wd
-    return e * (c + r * s), e * s / wd, -w * w * e * s / wd, e * (c - r * s)
-
-
 @njit(cache=True, _nrt=False)
 def _poly_state(q0, qd0, w, z, wd, cf, pp, tau, E, how, i):
     """Exact ``(q, qd, f, f', f'')`` of mode ``i`` at ``tau`` into the interval.
@@ -383,7 +375,7 @@ def _poly_state(q0, qd0, w, z, wd, cf, pp, tau, E, how, i):
     elif how == 1:
         e11, e12, e21, e22 = E[i, 0], E[i, 1], E[i, 2], E[i, 3]
     else:
-        e11, e12, e21, e22 = _transition_at(w[i], z[i], wd[i], tau)
+        e11, e12, e21, e22 = free_transition(w[i], z[i], wd[i], tau)
     q, qd = _free(q0[i], qd0[i], w[i], z[i], wd[i], pp[i, 0], pp[i, 1], pp[i, 2], pp[i, 3],
                   pp[i, 4], pp[i, 5], e11, e12, e21, e22, tau)
     return q, qd, f, fd, fdd
@@ -399,7 +391,7 @@ def _poly_locate_stored(S, k, w, z, wd, R, mx, arg):
     h = S[k, 1]
     kind = int(S[k, 3])
     row = int(S[k, 4])
-    for _ in range(_NEWTON + 1):
+    for _ in range(NEWTON + 1):
         y0 = 0.0
         y1 = 0.0
         y2 = 0.0
@@ -412,7 +404,7 @@ def _poly_locate_stored(S, k, w, z, wd, R, mx, arg):
             if w[i] * tau < _SHORT:
                 q, qd = _taylor_state(S[k, b], S[k, b + 1], w[i], z[i], c0, c1, c2, c3, c4, c5, tau)
             else:
-                e11, e12, e21, e22 = _transition_at(w[i], z[i], wd[i], tau)
+                e11, e12, e21, e22 = free_transition(w[i], z[i], wd[i], tau)
                 q, qd = _free(S[k, b], S[k, b + 1], w[i], z[i], wd[i], S[k, b + 8], S[k, b + 9],
                               S[k, b + 10], S[k, b + 11], S[k, b + 12], S[k, b + 13],
                               e11, e12, e21, e22, tau)
@@ -430,32 +422,9 @@ def _poly_locate_stored(S, k, w, z, wd, R, mx, arg):
             y2 += cc * qa
             y3 += cc * qj
             y4 += cc * qs
-        if kind != 1:
-            y, yd, ydd = y0, y1, y2
-        else:
-            y, yd, ydd = y2, y3, y4
-        if abs(y) > mx[kind]:
-            mx[kind] = abs(y)
-            if kind < 2:
-                arg[kind] = row
-        if ydd == 0.0 or yd * yd <= _SETTLED * abs(y * ydd):
+        tau = newton_take(kind, row, y0, y1, y2, y3, y4, tau, h, mx, arg)
+        if tau < 0.0:
             return
-        tau = min(max(tau - yd / ydd, 0.0), h)
-
-
-@njit(cache=True, _nrt=False)
-def _prune(S, n, hm):
-    """Keep the stored candidates within :data:`_MARGIN` of the estimate ``hm`` of their kind
-    (:func:`trainbridge.solvers._extrema_kernels._prune` copying element by element, which
-    needs no allocation here); returns their count."""
-    k = 0
-    for c in range(n):
-        if S[c, 2] >= (1.0 - _MARGIN) * hm[int(S[c, 3])]:
-            if k != c:
-                for j in range(S.shape[1]):
-                    S[k, j] = S[c, j]
-            k += 1
-    return k
 
 
 @njit(cache=True, _nrt=False)
@@ -537,22 +506,21 @@ def _candidates(h, pv, ob, n_out, R, mx, hm, arg, S, nst, q0, qd0, cf, pp, toff,
         for kk in range(2 if r < n_out else 1):
             kind = kk if r < n_out else 2
             jj = 2 * kk
-            bound = (max(abs(pv[r, jj]), abs(ob[r, jj]))
-                     + (4.0 / 27.0) * h * (abs(pv[r, jj + 1]) + abs(ob[r, jj + 1])))
-            if h <= 0.0 or bound < (1.0 - _MARGIN) * hm[kind]:
+            bound = hermite_bound(h, pv[r, jj], pv[r, jj + 1], ob[r, jj], ob[r, jj + 1])
+            if h <= 0.0 or bound < (1.0 - MARGIN) * hm[kind]:
                 continue
-            nroot, tau1, val1, tau2, val2 = _hermite2(h, pv[r, jj], pv[r, jj + 1], ob[r, jj],
+            nroot, tau1, val1, tau2, val2 = hermite_extrema(h, pv[r, jj], pv[r, jj + 1], ob[r, jj],
                                                       ob[r, jj + 1])
             for c in range(nroot):
                 tau = tau1 if c == 0 else tau2
                 val = val1 if c == 0 else val2
                 if val > hm[kind]:
                     hm[kind] = val
-                if val < (1.0 - _MARGIN) * hm[kind]:
+                if val < (1.0 - MARGIN) * hm[kind]:
                     continue
-                if nst == _STORE:
-                    nst = _prune(S, nst, hm)
-                    if 2 * nst > _STORE:  # a steady response keeps them all: locate now
+                if nst == STORE:
+                    nst = prune(S, nst, hm)
+                    if 2 * nst > STORE:  # a steady response keeps them all: locate now
                         nst = _poly_flush(S, nst, w, z, wd, R, mx, arg)
                 S[nst, 0] = toff + tau
                 S[nst, 1] = hs
@@ -568,22 +536,6 @@ def _candidates(h, pv, ob, n_out, R, mx, hm, arg, S, nst, q0, qd0, cf, pp, toff,
                         S[nst, b + 2 + _NC + k] = pp[i, k]
                 nst += 1
     return nst
-
-
-@njit(cache=True)
-def _damped(w, z):
-    """Damped circular frequencies ``omega sqrt(1 - zeta^2)``."""
-    wd = np.empty(w.size)
-    for i in range(w.size):
-        wd[i] = w[i] * math.sqrt(1.0 - z[i] * z[i])
-    return wd
-
-
-@njit(cache=True, _nrt=False)
-def _transition(w, z, wd, dt, E):
-    """Per mode the damped free transition ``(p11, p12, p21, p22)`` over ``dt`` into ``E``."""
-    for i in range(w.size):
-        E[i, 0], E[i, 1], E[i, 2], E[i, 3] = _transition_at(w[i], z[i], wd[i], dt)
 
 
 @njit(cache=True)
@@ -644,11 +596,11 @@ def _uniform_passage(speed, omegas, zetas, R, n_out, tr_x, tr_dx, tr_n, tr_off, 
     nr = R.shape[0]
     w = omegas
     z = zetas
-    wd = _damped(w, z)
+    wd = damped_frequencies(w, z)
     ev = tr_x / speed
     dt = t_end / n_steps
     Eu = np.empty((M, 4))
-    _transition(w, z, wd, dt, Eu)
+    fill_transitions(w, z, wd, dt, Eu)
     q = np.zeros(M)
     qd = np.zeros(M)
     F0 = np.zeros((3, M))
@@ -662,11 +614,11 @@ def _uniform_passage(speed, omegas, zetas, R, n_out, tr_x, tr_dx, tr_n, tr_off, 
     mx = np.zeros(3)
     hm = np.zeros(3)
     arg = np.zeros(2, dtype=np.int64)
-    S = np.zeros((_STORE, 5 + _CW * M))
+    S = np.zeros((STORE, 5 + _CW * M))
     nst = _grid_pass(speed, w, z, wd, R, n_out, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, ev,
                      t_end, n_steps, Eu, q, qd, F0, F1, cf, pp, A0, A1, pv, ob, mx, hm, arg, S,
                      rec_every, rec)
-    nst = _prune(S, nst, hm)
+    nst = prune(S, nst, hm)
     _poly_flush(S, nst, w, z, wd, R, mx, arg)
     res[0] = mx[0]
     res[1] = mx[1]
@@ -796,7 +748,7 @@ def _interval_bound(h, q0, qd0, pp, A0, A1, R, n_out, low, w, z, wd, amp, bnd, i
                     y1 += c * A1[i, jj]
                     m1 += c * A1[i, jj + 1]
                 extra += abs(c) * amp[i, kk]
-            b = max(abs(y0), abs(y1)) + (4.0 / 27.0) * h * (abs(m0) + abs(m1)) + extra
+            b = hermite_bound(h, y0, m0, y1, m1) + extra
             # a relative 1e-7 over the rounding of |C| where q0 and p0 nearly cancel
             bnd[kind] = max(bnd[kind], b * (1.0 + 1e-7))
 
@@ -916,7 +868,7 @@ def _refine_pass(order, n_iv, nst, h_f, h_s, speed, w, z, wd, R, n_out, tr_x, tr
         j = order[jo]
         need = False
         for k in range(3):
-            if Tb[j, k] > 0.0 and Tb[j, k] >= (1.0 - _MARGIN) * hm[k]:
+            if Tb[j, k] > 0.0 and Tb[j, k] >= (1.0 - MARGIN) * hm[k]:
                 need = True
         if not need:
             continue
@@ -952,7 +904,7 @@ def general_passage_maxima(speed, omegas, zetas, R, n_out, tr_x, tr_dx, tr_n, tr
     in pieces of every mode's forcing step (:func:`_refine`; the forcing evaluated again at the
     pieces' ends: a model of the same error bound as pass 1's, which the bound's margin covers),
     in descending order of their bound relative to the largest estimate, and only where the
-    bound reaches ``1 -`` :data:`_MARGIN` of the estimate at that moment (branch and bound: an
+    bound reaches ``1 -`` :data:`MARGIN` of the estimate at that moment (branch and bound: an
     interval below cannot hold a value within the margin of the maximum); candidates and their
     exact location as in :func:`general_passage`. Otherwise :func:`general_passage` on ``h_f``.
     """
@@ -986,14 +938,14 @@ def general_passage_maxima(speed, omegas, zetas, R, n_out, tr_x, tr_dx, tr_n, tr
                          tr_ddf, t_end, n_f, 0, rec, res)
         return
     h_f = t_end / n_f
-    wd = _damped(w, z)
+    wd = damped_frequencies(w, z)
     ev = tr_x / speed
     dt = t_end / n_c
     Eu = np.empty((M, 4))
-    _transition(w, z, wd, dt, Eu)
+    fill_transitions(w, z, wd, dt, Eu)
     ns_reg = max(1, int(math.ceil(dt / (h_hi / speed) - 1e-9))) if i0 < M else 1
     Es = np.empty((M, 4))
-    _transition(w, z, wd, dt / ns_reg, Es)
+    fill_transitions(w, z, wd, dt / ns_reg, Es)
     Fa = np.zeros((3, M))
     Fb = np.zeros((3, M))
     cfs = np.zeros((M, _NC))
@@ -1012,7 +964,7 @@ def general_passage_maxima(speed, omegas, zetas, R, n_out, tr_x, tr_dx, tr_n, tr
     mx = np.zeros(3)
     hm = np.zeros(3)
     arg = np.zeros(2, dtype=np.int64)
-    S = np.zeros((_STORE, 5 + _CW * M))
+    S = np.zeros((STORE, 5 + _CW * M))
     nmax = n_c + ev.size + 2
     Tq = np.empty((nmax, M))  # kept intervals: start state, times, bounds
     Tv = np.empty((nmax, M))
@@ -1035,7 +987,7 @@ def general_passage_maxima(speed, omegas, zetas, R, n_out, tr_x, tr_dx, tr_n, tr
     nst = _refine_pass(order, n_iv, nst, h_f, h_all / speed, speed, w, z, wd, R, n_out, tr_x,
                        tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, Eu, q, qd, F0, F1, cf, pp, A0, A1,
                        pv, ob, mx, hm, arg, S, Tq, Tv, Tt, Tb)
-    nst = _prune(S, nst, hm)
+    nst = prune(S, nst, hm)
     _poly_flush(S, nst, w, z, wd, R, mx, arg)
     res[0] = mx[0]
     res[1] = mx[1]
@@ -1053,12 +1005,11 @@ def _general_one(s, speeds, omegas, zetas, R, n_out, tr_x, tr_dx, tr_n, tr_off, 
                            tr_ddf, t_end, mode_steps, spp, out[s])
 
 
-@njit(cache=True, parallel=True)
-def general_sweep_parallel(speeds, positions, loads, omegas, zetas, R, n_out, seg_a, seg_b, seg_dx,
-                           seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, tail, mode_steps, f_free,
-                           spp, out):
-    """Passage maxima at every speed, any mode shapes (threads over speeds; the train's forcing
-    table built once for all of them)."""
+def general_sweep(speeds, positions, loads, omegas, zetas, R, n_out, seg_a, seg_b, seg_dx, seg_n,
+                  seg_off, tab_phi, tab_dphi, tab_ddphi, tail, mode_steps, f_free, spp, out):
+    """Passage maxima at every speed into ``out[s]``, any mode shapes (the train's forcing table
+    built once for all of them); compiled as :func:`general_sweep_serial` and, threads over the
+    speeds, :func:`general_sweep_parallel`."""
     tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf = train_table(
         positions, loads, seg_a, seg_b, seg_dx, seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi)
     extent = positions[positions.size - 1] + seg_b[seg_b.size - 1]
@@ -1067,14 +1018,4 @@ def general_sweep_parallel(speeds, positions, loads, omegas, zetas, R, n_out, se
                      tr_ddf, extent, tail, mode_steps, spp, out)
 
 
-@njit(cache=True)
-def general_sweep_serial(speeds, positions, loads, omegas, zetas, R, n_out, seg_a, seg_b, seg_dx,
-                         seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi, tail, mode_steps, f_free,
-                         spp, out):
-    """As :func:`general_sweep_parallel`, on the calling thread."""
-    tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf = train_table(
-        positions, loads, seg_a, seg_b, seg_dx, seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi)
-    extent = positions[positions.size - 1] + seg_b[seg_b.size - 1]
-    for s in range(speeds.size):
-        _general_one(s, speeds, omegas, zetas, R, n_out, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df,
-                     tr_ddf, extent, tail, mode_steps, spp, out)
+general_sweep_serial, general_sweep_parallel = serial_and_parallel(general_sweep)

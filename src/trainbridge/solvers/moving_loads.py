@@ -429,7 +429,7 @@ def simulate(structure, train, speed: float, options=None):
 # ---------------------------------------------------------------------------
 def _get_kernels():
     """The sine-mode numba kernels, compiled (or loaded from cache) on first use."""
-    from . import _moving_loads_kernels as k
+    from . import _sine_load_kernels as k
 
     return k
 

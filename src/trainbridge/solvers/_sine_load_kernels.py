@@ -58,7 +58,8 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ._extrema_kernels import _NEWTON, _SETTLED, _hermite2
+from ._kernel_blocks import (NEWTON, free_transition, hermite_bound, hermite_extrema, newton_take,
+                             serial_and_parallel)
 
 _DETUNE = 1e-8
 _LOW = 2.0
@@ -78,12 +79,9 @@ def _prop(q, qd, u, v, w, z, wd, W, al, be, tau):
     """One mode ``tau`` after the state ``(q, qd, u, v)``, exactly: ``(q, qd, u, v)`` then (scalars)."""
     hq = q - (al * u + be * v)
     hv = qd - W * (al * v - be * u)
-    e = math.exp(-z * w * tau)
-    c = math.cos(wd * tau)
-    s = math.sin(wd * tau)
-    r = z * w / wd
-    nq = e * ((c + r * s) * hq + s / wd * hv)
-    nv = e * (-w * w * s / wd * hq + (c - r * s) * hv)
+    e11, e12, e21, e22 = free_transition(w, z, wd, tau)
+    nq = e11 * hq + e12 * hv
+    nv = e21 * hq + e22 * hv
     cr = math.cos(W * tau)
     sr = math.sin(W * tau)
     nu = u * cr + v * sr
@@ -121,7 +119,7 @@ def _locate(X0, h, tau, row, kind, w, z, wd, W, al, be, R, mx, arg):
     ``X0`` (M, 4); kind 0 (w) and 2 (twist): value and velocity; kind 1: w'' and w'''. Every value
     taken updates ``mx``/``arg``."""
     M = w.size
-    for _ in range(_NEWTON + 1):
+    for _ in range(NEWTON + 1):
         y0 = 0.0
         y1 = 0.0
         y2 = 0.0
@@ -137,17 +135,9 @@ def _locate(X0, h, tau, row, kind, w, z, wd, W, al, be, R, mx, arg):
             y2 += c * qa
             y3 += c * qj
             y4 += c * qs
-        if kind != 1:
-            y, yd, ydd = y0, y1, y2
-        else:
-            y, yd, ydd = y2, y3, y4
-        if abs(y) > mx[kind]:
-            mx[kind] = abs(y)
-            if kind < 2:
-                arg[kind] = row
-        if ydd == 0.0 or yd * yd <= _SETTLED * abs(y * ydd):
+        tau = newton_take(kind, row, y0, y1, y2, y3, y4, tau, h, mx, arg)
+        if tau < 0.0:
             return
-        tau = min(max(tau - yd / ydd, 0.0), h)
 
 
 @njit(cache=True)
@@ -161,15 +151,10 @@ def _transitions(w, z, wd, W, dt):
 
 @njit(cache=True)
 def _fill_transitions(w, z, wd, W, dt, E):
+    """Per mode the damped free transition over ``dt`` into ``E[i, 0:4]`` and the rotation of
+    ``(u, v)`` into ``E[i, 4:6]``."""
     for i in range(w.size):
-        e = math.exp(-z[i] * w[i] * dt)
-        c = math.cos(wd[i] * dt)
-        s = math.sin(wd[i] * dt)
-        r = z[i] * w[i] / wd[i]
-        E[i, 0] = e * (c + r * s)
-        E[i, 1] = e * s / wd[i]
-        E[i, 2] = -w[i] * w[i] * e * s / wd[i]
-        E[i, 3] = e * (c - r * s)
+        E[i, 0], E[i, 1], E[i, 2], E[i, 3] = free_transition(w[i], z[i], wd[i], dt)
         E[i, 4] = math.cos(W[i] * dt)
         E[i, 5] = math.sin(W[i] * dt)
 
@@ -286,10 +271,10 @@ def _refine(X0, hf, ns, r0, r1, n_out, need, w, z, wd, W, al, be, R, Et, Xs, Xe,
                     mx[kind] = abs(y1)
                     if kind < 2:
                         arg[kind] = r
-                bound = max(abs(y0), abs(y1)) + (4.0 / 27.0) * hf * (abs(m0) + abs(m1)) + err
+                bound = hermite_bound(hf, y0, m0, y1, m1) + err
                 if bound < mx[kind]:
                     continue
-                nroot, tau1, val1, tau2, val2 = _hermite2(hf, y0, m0, y1, m1)
+                nroot, tau1, val1, tau2, val2 = hermite_extrema(hf, y0, m0, y1, m1)
                 for c2 in range(nroot):
                     tau = tau1 if c2 == 0 else tau2
                     val = val1 if c2 == 0 else val2
@@ -388,8 +373,8 @@ def _refine_nested(X0, h, ns, hsub, spp, n_out, need, w, z, wd, W, al, be, R, EA
             if need[1] and abs(f2) > mx[1]:
                 mx[1] = abs(f2)
                 arg[1] = r
-            b0 = max(abs(PA[r, 0]), abs(a0)) + (4.0 / 27.0) * ha * (abs(PA[r, 1]) + abs(a1)) + PA[r, 4]
-            b1 = max(abs(PA[r, 2]), abs(a2)) + (4.0 / 27.0) * ha * (abs(PA[r, 3]) + abs(a3)) + PA[r, 5]
+            b0 = hermite_bound(ha, PA[r, 0], PA[r, 1], a0, a1) + PA[r, 4]
+            b1 = hermite_bound(ha, PA[r, 2], PA[r, 3], a2, a3) + PA[r, 5]
             if (need[0] and b0 >= mx[0]) or (need[1] and b1 >= mx[1]):
                 deep = True
             PA[r, 0] = a0
@@ -579,7 +564,7 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
                 a0 = C + Dm
                 a1 = w2 * C + W2 * Dm
             if lowtw[i]:
-                bq = max(abs(q), abs(X[i, 0])) + (4.0 / 27.0) * h * (abs(qd) + abs(X[i, 1])) + e0
+                bq = hermite_bound(h, q, qd, X[i, 0], X[i, 1]) + e0
                 ext[i, 2] = e0
             else:
                 bq = C + Dm
@@ -616,8 +601,8 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
             if abs(f2) > mx[1]:
                 mx[1] = abs(f2)
                 arg[1] = r
-            b0 = max(b0, max(abs(pl[r, 0]), abs(l0)) + (4.0 / 27.0) * h * (abs(pl[r, 1]) + abs(l1)) + x0)
-            b1 = max(b1, max(abs(pl[r, 2]), abs(l2)) + (4.0 / 27.0) * h * (abs(pl[r, 3]) + abs(l3)) + x1)
+            b0 = max(b0, hermite_bound(h, pl[r, 0], pl[r, 1], l0, l1) + x0)
+            b1 = max(b1, hermite_bound(h, pl[r, 2], pl[r, 3], l2, l3) + x1)
             pl[r, 0] = l0
             pl[r, 1] = l1
             pl[r, 2] = l2
@@ -658,9 +643,9 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
                     mx[2] = abs(f0)
                 y0 = pl[r, 0]
                 m0 = pl[r, 1]
-                br = max(abs(y0), abs(l0)) + (4.0 / 27.0) * h * (abs(m0) + abs(l1)) + x0
+                br = hermite_bound(h, y0, m0, l0, l1) + x0
                 if br >= mx[2]:  # the largest |value| of the Hermite cubic, its interpolation error
-                    nroot, _, v1, _, v2 = _hermite2(h, y0, m0, l0, l1)
+                    nroot, _, v1, _, v2 = hermite_extrema(h, y0, m0, l0, l1)
                     pm = max(abs(y0), abs(l0))
                     if nroot > 0:
                         pm = max(pm, v1)
@@ -755,17 +740,12 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
     res[4] = arg[1]
 
 
-@njit(cache=True, parallel=True)
-def sine_sweep_parallel(speeds, positions, loads, span, nums, inv_mass, omegas, zetas, R, n_out, tail, spp, out):
-    """Fill ``out[s, :]`` with the passage maxima at every speed (threads over speeds)."""
+def sine_sweep(speeds, positions, loads, span, nums, inv_mass, omegas, zetas, R, n_out, tail, spp, out):
+    """Fill ``out[s, :]`` with the passage maxima at every speed; compiled as
+    :func:`sine_sweep_serial` and, threads over the speeds, :func:`sine_sweep_parallel`."""
     for s in prange(speeds.size):
         sine_passage_maxima(speeds[s], positions, loads, span, nums, inv_mass, omegas, zetas, R, n_out,
                             tail, spp, out[s])
 
 
-@njit(cache=True)
-def sine_sweep_serial(speeds, positions, loads, span, nums, inv_mass, omegas, zetas, R, n_out, tail, spp, out):
-    """As :func:`sine_sweep_parallel`, on the calling thread (small sweeps)."""
-    for s in range(speeds.size):
-        sine_passage_maxima(speeds[s], positions, loads, span, nums, inv_mass, omegas, zetas, R, n_out,
-                            tail, spp, out[s])
+sine_sweep_serial, sine_sweep_parallel = serial_and_parallel(sine_sweep)
