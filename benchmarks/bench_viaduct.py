@@ -16,14 +16,17 @@ first span. Every number of one table is measured in the same process:
   forcing has kinks), on a sample of passages (``--pairs`` drawn at random plus the passages of
   the envelope's two maxima); maxima read from its dense output every ``1 / (16 n_max)`` and
   every 20 us around every sample within 3 % of the largest and at every event there (the scan
-  loses at most 1.9 %). The time of ``solve_ivp`` is the integration only.
+  loses at most 1.9 %). The time of ``solve_ivp`` is the integration only;
+* several reading points in the same passages (what the check of a viaduct reads): the envelope
+  over every midspan, and over every midspan and quarter point, against one point.
 
-Usage: ``python benchmarks/bench_viaduct.py [--pairs 4] [--spans 4 8 12] [--before COMMIT]``
+Usage: ``python benchmarks/bench_viaduct.py [--pairs 4] [--spans 4 8 12] [--before COMMIT ...]``
 """
 
 from __future__ import annotations
 
 import argparse
+import itertools
 import math
 import os
 import sys
@@ -38,7 +41,7 @@ from trainbridge.trains.library import hslm_a
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from bench_moving_loads import _kernels_from_git  # noqa: E402
+from bench_moving_loads import _kernels_from_git
 
 SPAN = 24.0
 MASS = 15000.0
@@ -108,7 +111,7 @@ def ivp_passage(deck, train, V, x_out, rtol=1e-10):
     y = np.zeros(2 * M)
     pieces = []
     t0 = time.process_time()
-    for a, b in zip(events[:-1], events[1:]):
+    for a, b in itertools.pairwise(events):
         sol = solve_ivp(rhs, (a, b), y, method="DOP853", rtol=rtol, atol=1e-16, dense_output=True)
         pieces.append((a, b, sol.sol))
         y = sol.y[:, -1]
@@ -130,7 +133,7 @@ def ivp_passage(deck, train, V, x_out, rtol=1e-10):
         return wv, av
 
     step = 1.0 / (16 * deck.frequencies.max())
-    tc = np.linspace(0.0, t_end, int(math.ceil(t_end / step)) + 1)
+    tc = np.linspace(0.0, t_end, math.ceil(t_end / step) + 1)
     coarse = outputs(tc)
     best = []
     for kind, yk in enumerate(coarse):
@@ -156,20 +159,22 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--pairs", type=int, default=4)
     ap.add_argument("--spans", type=int, nargs="+", default=[4, 8, 12])
-    ap.add_argument("--before", default=None, help="a commit whose general kernels to time too")
+    ap.add_argument("--before", nargs="*", default=[], help="commits whose general kernels to time too")
     ap.add_argument("--every", type=float, default=1.0)
     args = ap.parse_args()
     import numba
 
     numba.set_num_threads(1)
     k_now = ml._get_general_kernels()
-    k_old = _kernels_from_git(args.before, "_general_load_kernels", cache=False) if args.before else None
     trains = [hslm_a(n) for n in range(1, 11)]
     speeds = np.arange(100.0, 420.0 + 1e-9, args.every) / 3.6
     x_out = 0.5 * SPAN
     runs = {"library": lambda deck: (lambda tr, v: sweep_with(k_now, deck, tr, v, x_out))}
-    if k_old is not None:
-        runs[f"kernels of {args.before}"] = lambda deck: (lambda tr, v: sweep_with(k_old, deck, tr, v, x_out))
+    for commit in args.before:
+        k_old = _kernels_from_git(commit, "_general_load_kernels", cache=False)
+        if k_old is not None:
+            runs[f"kernels of {commit}"] = (
+                lambda deck, k=k_old: (lambda tr, v: sweep_with(k, deck, tr, v, x_out)))
     warm = viaduct(2)
     for make in runs.values():
         make(warm)(trains[0], speeds[:2])  # compile / load the cache
@@ -178,8 +183,10 @@ def main():
     names = list(runs)
     print("| spans | modes < 30 Hz | n_max [Hz] | mode-samples per passage | "
           + " | ".join(f"{n} [ms]" for n in names)
-          + " | library per mode-sample [ns] | library / 4 spans | max rel. diff to the first other |")
-    print("|" + "---|" * (7 + len(names)))
+          + " | library per mode-sample [ns] | library / first row | "
+        + " | ".join(f"library / {n}" for n in names[1:])
+        + (" | max rel. diff to the others |" if len(names) > 1 else " |"))
+    print("|" + "---|" * (6 + 2 * len(names) - 1 + (len(names) > 1)))
     base = None
     kept = {}
     for n_spans in args.spans:
@@ -188,13 +195,13 @@ def main():
         res = {name: envelope(make(deck), trains, speeds) for name, make in runs.items()}
         t_lib = res["library"][1]
         base = base or t_lib
-        diff = math.nan
-        if len(names) > 1:
-            other = res[names[1]][0]
-            diff = float(np.max(np.abs(res["library"][0][..., :2] / other[..., :2] - 1.0)))
+        diff = max((float(np.max(np.abs(res["library"][0][..., :2] / res[n][0][..., :2] - 1.0)))
+                    for n in names[1:]), default=math.nan)
         print(f"| {n_spans} | {deck.modes} | {deck.frequencies.max():.2f} | {ms:.0f} | "
               + " | ".join(f"{1e3 * res[n][1]:.2f}" for n in names)
-              + f" | {1e9 * t_lib / ms:.1f} | {t_lib / base:.2f} | {diff:.1e} |")
+              + f" | {1e9 * t_lib / ms:.1f} | {t_lib / base:.2f} | "
+              + " | ".join(f"{t_lib / res[n][1]:.3f}" for n in names[1:])
+              + (f" | {diff:.1e} |" if len(names) > 1 else " |"))
         sys.stdout.flush()
         kept[n_spans] = (deck, res["library"])
     n_ref = 8 if 8 in kept else args.spans[0]
@@ -209,7 +216,7 @@ def main():
     for label, xs in (("midspan of span 1", [x_out]),
                       ("every midspan", SPAN * (np.arange(n_ref) + 0.5)),
                       ("every midspan and quarter point", quarter)):
-        res, t = envelope(lambda tr, v: sweep_with(k_now, deck, tr, v, xs), trains, speeds)
+        res, t = envelope(lambda tr, v, xs=xs: sweep_with(k_now, deck, tr, v, xs), trains, speeds)
         t_one = t_one or t
         print(f"| {label} | {len(xs)} | {1e3 * t:.2f} | {t / t_one:.2f} | {res[..., 1].max():.3f} |")
         sys.stdout.flush()

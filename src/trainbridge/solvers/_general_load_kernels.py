@@ -34,9 +34,20 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ._kernel_blocks import (MARGIN, NEWTON, STORE, damped_frequencies, fill_transitions,
-                             free_transition, hermite_bound, hermite_extrema, newton_take, prune,
-                             serial_and_parallel)
+from ._kernel_blocks import (
+    MARGIN,
+    NEWTON,
+    STORE,
+    compose_transitions,
+    damped_frequencies,
+    fill_transitions,
+    free_transition,
+    hermite_bound,
+    hermite_extrema,
+    newton_take,
+    prune,
+    serial_and_parallel,
+)
 
 _SHORT = 0.1
 """Any shapes: modes with ``omega h`` below this over an interval ``h`` are advanced by the Taylor
@@ -755,11 +766,13 @@ def _interval_bound(h, q0, qd0, pp, A0, A1, R, n_out, low, w, z, wd, amp, bnd, i
 
 @njit(cache=True, _nrt=False)
 def _refine(t0, t1, q0, qd0, h_f, h_s, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, w, z,
-            wd, Eu, R, n_out, F0, F1, cf, pp, A0, A1, pv, ob, mx, hm, arg, S, nst):
+            wd, E1, Ek, R, n_out, F0, F1, cf, pp, A0, A1, pv, ob, mx, hm, arg, S, nst):
     """Sample a kept interval ``[t0, t1]`` (no event inside; start state ``q0, qd0``, overwritten)
     in equal pieces of at most ``h_s`` (the forcing's step of every mode), each under the quintic
     of its ends' forcing, every ``h_f`` or less on the exact solution, and search every
-    sub-interval for candidates; returns the store's count."""
+    sub-interval for candidates; returns the store's count. The free transition to the ``k``-th
+    sample of a piece is the ``k``-th power of the sub-step's (``Ek``, one multiplication of 2 x 2
+    matrices per sample instead of an exponential, a cosine and a sine per mode; ``E1``: scratch)."""
     M = w.size
     h = t1 - t0
     npc = max(1, int(math.ceil(h / h_s - 1e-9)))
@@ -779,12 +792,17 @@ def _refine(t0, t1, q0, qd0, h_f, h_s, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, t
             _derivatives(q0[i], qd0[i], F0[0, i], F0[1, i], F0[2, i], w, z, A0, i)
         _rows_obs(R, A0, pv)
         ns = max(1, int(math.ceil(hpc / h_f - 1e-9)))
+        fill_transitions(w, z, wd, hpc / ns, E1)
+        for i in range(M):
+            for k in range(4):
+                Ek[i, k] = E1[i, k]
         tprev = 0.0
         for sidx in range(1, ns + 1):
             tau = hpc if sidx == ns else sidx * (hpc / ns)
             for i in range(M):
-                qq, qv, f, fd, fdd = _poly_state(q0, qd0, w, z, wd, cf, pp, tau, Eu, 2, i)
+                qq, qv, f, fd, fdd = _poly_state(q0, qd0, w, z, wd, cf, pp, tau, Ek, 1, i)
                 _derivatives(qq, qv, f, fd, fdd, w, z, A1, i)
+                compose_transitions(E1, Ek, i)
             _rows_obs(R, A1, ob)
             nst = _candidates(tau - tprev, pv, ob, n_out, R, mx, hm, arg, S, nst, q0, qd0, cf, pp,
                               tprev, hpc, w, z, wd)
@@ -859,7 +877,7 @@ def _coarse_pass(speed, w, z, wd, R, n_out, low, i0, h_hi, ns_reg, tr_x, tr_dx, 
 
 @njit(cache=True, _nrt=False)
 def _refine_pass(order, n_iv, nst, h_f, h_s, speed, w, z, wd, R, n_out, tr_x, tr_dx, tr_n, tr_off,
-                 tr_f, tr_df, tr_ddf, Eu, q0, qd0, F0, F1, cf, pp, A0, A1, pv, ob, mx, hm, arg, S,
+                 tr_f, tr_df, tr_ddf, E1, Ek, q0, qd0, F0, F1, cf, pp, A0, A1, pv, ob, mx, hm, arg, S,
                  Tq, Tv, Tt, Tb):
     """Pass 2 of :func:`general_passage_maxima`: the kept intervals in the given ``order``,
     refined where their bound reaches the margin of the estimates; returns the store's count."""
@@ -876,7 +894,7 @@ def _refine_pass(order, n_iv, nst, h_f, h_s, speed, w, z, wd, R, n_out, tr_x, tr
             q0[i] = Tq[j, i]
             qd0[i] = Tv[j, i]
         nst = _refine(Tt[j, 0], Tt[j, 1], q0, qd0, h_f, h_s, speed, tr_x, tr_dx, tr_n, tr_off, tr_f,
-                      tr_df, tr_ddf, w, z, wd, Eu, R, n_out, F0, F1, cf, pp, A0, A1, pv, ob, mx, hm,
+                      tr_df, tr_ddf, w, z, wd, E1, Ek, R, n_out, F0, F1, cf, pp, A0, A1, pv, ob, mx, hm,
                       arg, S, nst)
     return nst
 
@@ -946,6 +964,8 @@ def general_passage_maxima(speed, omegas, zetas, R, n_out, tr_x, tr_dx, tr_n, tr
     ns_reg = max(1, int(math.ceil(dt / (h_hi / speed) - 1e-9))) if i0 < M else 1
     Es = np.empty((M, 4))
     fill_transitions(w, z, wd, dt / ns_reg, Es)
+    E1 = np.empty((M, 4))
+    Ek = np.empty((M, 4))
     Fa = np.zeros((3, M))
     Fb = np.zeros((3, M))
     cfs = np.zeros((M, _NC))
@@ -985,7 +1005,7 @@ def general_passage_maxima(speed, omegas, zetas, R, n_out, tr_x, tr_dx, tr_n, tr
         key[j] = -kmax
     order = np.argsort(key)
     nst = _refine_pass(order, n_iv, nst, h_f, h_all / speed, speed, w, z, wd, R, n_out, tr_x,
-                       tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, Eu, q, qd, F0, F1, cf, pp, A0, A1,
+                       tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, E1, Ek, q, qd, F0, F1, cf, pp, A0, A1,
                        pv, ob, mx, hm, arg, S, Tq, Tv, Tt, Tb)
     nst = prune(S, nst, hm)
     _poly_flush(S, nst, w, z, wd, R, mx, arg)

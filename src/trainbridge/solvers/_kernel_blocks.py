@@ -68,6 +68,17 @@ def fill_transitions(w, z, wd, dt, E):
         E[i, 0], E[i, 1], E[i, 2], E[i, 3] = free_transition(w[i], z[i], wd[i], dt)
 
 
+@njit(cache=True, inline="always")
+def compose_transitions(A, B, i):
+    """``B[i] = A[i] B[i]``: the transition over the sum of both steps (2 x 2 matrices, rows
+    ``p11, p12, p21, p22``; the free transitions of one mode commute)."""
+    b11, b12, b21, b22 = B[i, 0], B[i, 1], B[i, 2], B[i, 3]
+    B[i, 0] = A[i, 0] * b11 + A[i, 1] * b21
+    B[i, 1] = A[i, 0] * b12 + A[i, 1] * b22
+    B[i, 2] = A[i, 2] * b11 + A[i, 3] * b21
+    B[i, 3] = A[i, 2] * b12 + A[i, 3] * b22
+
+
 # ---------------------------------------------------------------------------
 # Hermite bound and candidates
 # ---------------------------------------------------------------------------

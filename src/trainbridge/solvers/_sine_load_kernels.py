@@ -58,8 +58,14 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ._kernel_blocks import (NEWTON, free_transition, hermite_bound, hermite_extrema, newton_take,
-                             serial_and_parallel)
+from ._kernel_blocks import (
+    NEWTON,
+    free_transition,
+    hermite_bound,
+    hermite_extrema,
+    newton_take,
+    serial_and_parallel,
+)
 
 _DETUNE = 1e-8
 _LOW = 2.0
