@@ -396,6 +396,89 @@ def _refine_nested(X0, h, ns, hsub, spp, n_out, need, w, z, wd, W, al, be, R, EA
 
 
 @njit(cache=True)
+def _second_pass(nint, B, H, ST, split, hsub, Ef, spp, n_out, has_tw, w, z, wd, W, al, be, R, mx,
+                 arg):
+    """Pass 2 of :func:`sine_passage_maxima`: the ``nint`` intervals of pass 1 (bounds ``B``,
+    lengths ``H``, start states ``ST``) whose bound can reach the maxima ``mx``, in decreasing order
+    of the bound (a bound below the largest exact value found cannot hold the maximum), sampled
+    finely (:func:`_refine`, :func:`_refine_nested`; ``Ef``: the transitions over ``hsub``)."""
+    M = w.size
+    nr = R.shape[0]
+    Et = np.empty((M, 6))
+    Xs = np.empty((M, 4))
+    Xe = np.empty((M, 4))
+    Dd = np.empty((M, 2))
+    amp = np.empty((M, 2))
+    prow = np.empty((nr, 4))
+    erow = np.empty((nr, 2))
+    need = np.zeros(3, dtype=np.bool_)
+    EA = np.empty((M, 6))
+    XA = np.empty((M, 4))
+    XB = np.empty((M, 4))
+    LA = np.empty((M, 3))
+    PA = np.empty((max(n_out, 1), 6))
+    for part in range(2):
+        if part == 1 and not has_tw:
+            break
+        if part == 0 and n_out == 0:
+            continue
+        ncand = 0
+        for n in range(nint):
+            if part == 0:
+                if B[n, 0] >= mx[0] or B[n, 1] >= mx[1]:
+                    ncand += 1
+            elif B[n, 2] > 0.0 and B[n, 2] >= mx[2]:
+                ncand += 1
+        cand = np.empty(ncand, dtype=np.int64)
+        key = np.empty(ncand)
+        k = 0
+        for n in range(nint):
+            if part == 0:
+                if B[n, 0] >= mx[0] or B[n, 1] >= mx[1]:
+                    cand[k] = n
+                    key[k] = -max(B[n, 0] / max(mx[0], 1e-300), B[n, 1] / max(mx[1], 1e-300))
+                    k += 1
+            elif B[n, 2] > 0.0 and B[n, 2] >= mx[2]:
+                cand[k] = n
+                key[k] = -B[n, 2]
+                k += 1
+        order = np.argsort(key)
+        for o in range(ncand):
+            n = cand[order[o]]
+            if part == 0:
+                need[0] = B[n, 0] >= mx[0]
+                need[1] = B[n, 1] >= mx[1]
+                need[2] = False
+                if not (need[0] or need[1]):
+                    continue
+                r0 = 0
+                r1 = n_out
+            else:
+                if B[n, 2] < mx[2]:
+                    break
+                need[0] = False
+                need[1] = False
+                need[2] = True
+                r0 = n_out
+                r1 = nr
+            h = H[n]
+            ns = max(1, int(math.ceil(h / hsub - 1e-9))) if split else 1
+            if part == 0 and ns >= _NEST * _NEST:
+                _refine_nested(ST[n], h, ns, hsub, spp, n_out, need, w, z, wd, W, al, be, R, EA, Et, XA, XB,
+                               LA, PA, Xs, Xe, Dd, amp, prow, erow, mx, arg)
+                continue
+            hf = h / ns
+            if abs(hf - hsub) <= 1e-12 * hsub:
+                for i in range(M):
+                    for kk in range(6):
+                        Et[i, kk] = Ef[i, kk]
+            else:
+                _fill_transitions(w, z, wd, W, hf, Et)
+            _refine(ST[n], hf, ns, r0, r1, n_out, need, w, z, wd, W, al, be, R, Et, Xs, Xe, Dd, amp,
+                    prow, erow, mx, arg)
+
+
+@njit(cache=True)
 def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, zetas, R, n_out,
                         tail, spp, res):
     """Maxima over one passage of the linear outputs ``R @ q`` of sine modes, into ``res``.
@@ -453,7 +536,6 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
     hsub = dt / nsub
     E = _transitions(w, z, wd, W, dt)
     Ef = _transitions(w, z, wd, W, hsub)
-    Et = np.empty((M, 6))
     ext = np.empty((M, 3))  # per mode: the terms of |w|, |w''| and the twist bounds
     # ---- pass 1: the exact solution on the grid and at every event; a bound per interval
     cap = n_steps + 2 * n_ax + 2
@@ -667,78 +749,8 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
         nint += 1
         tc = t1
     # ---- pass 2: intervals whose bound can reach the maxima, in decreasing order of the bound
-    # (a bound below the largest exact value found cannot hold the maximum)
-    Xs = np.empty((M, 4))
-    Xe = np.empty((M, 4))
-    Dd = np.empty((M, 2))
-    amp = np.empty((M, 2))
-    prow = np.empty((nr, 4))
-    erow = np.empty((nr, 2))
-    need = np.zeros(3, dtype=np.bool_)
-    EA = np.empty((M, 6))
-    XA = np.empty((M, 4))
-    XB = np.empty((M, 4))
-    LA = np.empty((M, 3))
-    PA = np.empty((max(n_out, 1), 6))
-    for part in range(2):
-        if part == 1 and not has_tw:
-            break
-        if part == 0 and n_out == 0:
-            continue
-        ncand = 0
-        for n in range(nint):
-            if part == 0:
-                if B[n, 0] >= mx[0] or B[n, 1] >= mx[1]:
-                    ncand += 1
-            elif B[n, 2] > 0.0 and B[n, 2] >= mx[2]:
-                ncand += 1
-        cand = np.empty(ncand, dtype=np.int64)
-        key = np.empty(ncand)
-        k = 0
-        for n in range(nint):
-            if part == 0:
-                if B[n, 0] >= mx[0] or B[n, 1] >= mx[1]:
-                    cand[k] = n
-                    key[k] = -max(B[n, 0] / max(mx[0], 1e-300), B[n, 1] / max(mx[1], 1e-300))
-                    k += 1
-            elif B[n, 2] > 0.0 and B[n, 2] >= mx[2]:
-                cand[k] = n
-                key[k] = -B[n, 2]
-                k += 1
-        order = np.argsort(key)
-        for o in range(ncand):
-            n = cand[order[o]]
-            if part == 0:
-                need[0] = B[n, 0] >= mx[0]
-                need[1] = B[n, 1] >= mx[1]
-                need[2] = False
-                if not (need[0] or need[1]):
-                    continue
-                r0 = 0
-                r1 = n_out
-            else:
-                if B[n, 2] < mx[2]:
-                    break
-                need[0] = False
-                need[1] = False
-                need[2] = True
-                r0 = n_out
-                r1 = nr
-            h = H[n]
-            ns = max(1, int(math.ceil(h / hsub - 1e-9))) if split else 1
-            if part == 0 and ns >= _NEST * _NEST:
-                _refine_nested(ST[n], h, ns, hsub, spp, n_out, need, w, z, wd, W, al, be, R, EA, Et, XA, XB,
-                               LA, PA, Xs, Xe, Dd, amp, prow, erow, mx, arg)
-                continue
-            hf = h / ns
-            if abs(hf - hsub) <= 1e-12 * hsub:
-                for i in range(M):
-                    for kk in range(6):
-                        Et[i, kk] = Ef[i, kk]
-            else:
-                _fill_transitions(w, z, wd, W, hf, Et)
-            _refine(ST[n], hf, ns, r0, r1, n_out, need, w, z, wd, W, al, be, R, Et, Xs, Xe, Dd, amp,
-                    prow, erow, mx, arg)
+    _second_pass(nint, B, H, ST, split, hsub, Ef, spp, n_out, has_tw, w, z, wd, W, al, be, R, mx,
+                 arg)
     res[0] = mx[0]
     res[1] = mx[1]
     res[2] = mx[2]
