@@ -113,7 +113,7 @@ def on_compile_start(callback) -> None:
 # each kernel module (benchmarks/bench_compile.py: the wall seconds under load 15-20 scaled by
 # the build's CPU time, docs/benchmarks.md); only for the notice, an order of magnitude.
 _COLD_SECONDS = {
-    "_moving_loads_kernels": 35.0,
+    "_sine_load_kernels": 35.0,
     "_general_load_kernels": 55.0,
     "_coupled_kernels": 50.0,
     "_unilateral_kernels": 30.0,
