@@ -129,7 +129,7 @@ def test_articulation_shares_the_joint_and_statics_are_lever_rule():
     assert v.n_internal == 3 * 2 - 2 + 8
     # joint compatibility: the full-DOF displacement of the two points above bogie 2 coincide
     *_, names, _, _ = asm.full_matrices()
-    T, _ = asm.transformation(len(names), names)
+    T, _ = asm.transformation(len(names))
     centre = 1.5 + 18.7
     g1 = asm._row(bodies[0].at(centre), len(names))
     g2 = asm._row(bodies[1].at(centre), len(names))

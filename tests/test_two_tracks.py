@@ -18,7 +18,7 @@ from trainbridge.analysis import two_tracks as tt
 from trainbridge.errors import InputError
 from trainbridge.io.case import parse_case
 from trainbridge.options import AnalysisOptions
-from trainbridge.solvers.moving_loads import response
+from trainbridge.solvers.moving_loads import modal_history, response
 from trainbridge.structures import ContinuousBeam
 from trainbridge.structures.torsion import TorsionalDeck
 from trainbridge.trains.axles import AxleTrain
@@ -40,21 +40,68 @@ def deck(modes=3, tmodes=3, damping=0.02):
     return TorsionalDeck(b, GJ, IP, tmodes, torsion_damping=damping)
 
 
+def closed_form_history(structure, first, second, speed, times):
+    """The closed form on sine modes, written here: per mode group ``sin(n pi x / L)``,
+    :func:`modal_history` of each train from its entry time; the opposite train sees
+    ``sin(n pi (L - u) / L) = (-1)^(n+1) sin(n pi u / L)``. Returns ``(q, qddot, parts)``."""
+    from dataclasses import dataclass
+
+    @dataclass(frozen=True)
+    class Group:
+        sine_span: float
+        omegas: np.ndarray
+        dampings: np.ndarray
+        modal_masses: np.ndarray
+
+        @property
+        def modes(self):
+            return int(self.omegas.size)
+
+    parts = []
+    for run in tt._runs(structure, first, second, speed):  # entry times and directions
+        line = run.line
+        M = int(line.modes)
+        Lg = float(line.length)
+        if getattr(line, "sine_span", None) is not None:  # a plain bridge: bending sin(n pi x / L), unit amplitude
+            n_all, amp = np.arange(1, M + 1), np.ones(M)
+            groups = [np.arange(M)]
+        else:
+            _, n_all, amp = line.sine_modes
+            mb = int(line.bending_modes)
+            groups = [g for g in (np.arange(mb), np.arange(mb, M)) if g.size]
+        om, ze, mm = (np.asarray(v, float) for v in (line.omegas, line.dampings, line.modal_masses))
+        q = np.zeros((times.size, M))
+        qdd = np.zeros_like(q)
+        for idx in groups:
+            n = np.asarray(n_all)[idx]
+            assert np.array_equal(n, np.arange(1, idx.size + 1))
+            qg, _, qddg = modal_history(Group(Lg, om[idx], ze[idx], mm[idx]), run.train, run.speed,
+                                        times - run.entry)
+            f = np.asarray(amp)[idx] * ((-1.0) ** (n + 1) if run.opposite else 1.0)
+            q[:, idx] = qg * f
+            qdd[:, idx] = qddg * f
+        parts.append((q, qdd))
+    return sum(p[0] for p in parts), sum(p[1] for p in parts), parts
+
+
 # -- superposition against independent single-train histories ---------------------------------
 
 def test_bridge_crossing_equals_sum_of_single_trains_mirrored_by_symmetry():
     b = Bridge(span=L, mass_per_length=MASS, frequency=N0, damping=0.01, modes=3)
     t1, t2 = axle_train("hslm-a1"), axle_train("hslm-a4")
     V, off = 250 / 3.6, 10.0
-    h = tt.history(b, t1, tt.SecondTrain(t2, -E, "opposite", off), V, samples_per_period=20,
-                   closed_form=True)
+    sec = tt.SecondTrain(t2, -E, "opposite", off)
+    h = tt.history(b, t1, sec, V, samples_per_period=20)
+    cq, cqdd, _ = closed_form_history(b, t1, sec, V, h.time)
     for x in (0.3 * L, 0.5 * L):
-        w = h.q @ b.shapes(np.array([x]))[0]
-        a = h.qddot @ b.shapes(np.array([x]))[0]
         w1, a1 = response(b, t1, V, h.time, x)
         w2, a2 = response(b, t2, V, h.time - off / V, L - x)  # the span is symmetric
-        assert np.abs(w - w1 - w2).max() <= 1e-12 * np.abs(w).max()
-        assert np.abs(a - a1 - a2).max() <= 1e-12 * np.abs(a).max()
+        # the closed form to rounding, the package to its forcing error
+        for q, qdd, tol_w, tol_a in ((cq, cqdd, 1e-12, 1e-12), (h.q, h.qddot, 1e-6, 1e-5)):
+            w = q @ b.shapes(np.array([x]))[0]
+            a = qdd @ b.shapes(np.array([x]))[0]
+            assert np.abs(w - w1 - w2).max() <= tol_w * np.abs(w).max()
+            assert np.abs(a - a1 - a2).max() <= tol_a * np.abs(a).max()
 
 
 def test_continuous_symmetric_deck_general_path_against_single_trains():
@@ -92,12 +139,12 @@ def test_general_path_equals_closed_form_on_sines():
     tr = short_train()
     sec = tt.SecondTrain(short_train("three", 3), -E, "opposite", 7.0, 180 / 3.6)
     V = 220 / 3.6
-    h = tt.history(line, tr, sec, V, samples_per_period=10, closed_form=True)
-    g = tt.history(NoSines(line), tr, sec, V, samples_per_period=10, closed_form=True)
-    k = tt.history(line, tr, sec, V, samples_per_period=10)  # the default: per-mode propagation
-    assert np.abs(k.q - h.q).max() <= 1e-7 * np.abs(h.q).max()
-    assert np.abs(g.q - h.q).max() <= 1e-7 * np.abs(h.q).max()
-    assert np.abs(g.qddot - h.qddot).max() <= 1e-6 * np.abs(h.qddot).max()
+    k = tt.history(line, tr, sec, V, samples_per_period=10)  # the package: per-mode propagation
+    g = tt.history(NoSines(line), tr, sec, V, samples_per_period=10)
+    hq, hqdd, _ = closed_form_history(line, tr, sec, V, k.time)
+    assert np.abs(k.q - hq).max() <= 1e-7 * np.abs(hq).max()
+    assert np.abs(g.q - hq).max() <= 1e-7 * np.abs(hq).max()
+    assert np.abs(g.qddot - hqdd).max() <= 1e-6 * np.abs(hqdd).max()
 
 
 # -- an independent modal integration (DOP853) ------------------------------------------------
@@ -176,8 +223,7 @@ def test_crossing_identical_trains_opposite_eccentricities_are_antisymmetric_in_
     line = d.on_line(E)
     tr = short_train()
     V = 230 / 3.6
-    h = tt.history(line, tr, tt.SecondTrain(tr, -E, "opposite", 0.0), V, samples_per_period=10,
-                   closed_form=True)
+    h = tt.history(line, tr, tt.SecondTrain(tr, -E, "opposite", 0.0), V, samples_per_period=10)
     one = h.parts[0][0]
     scale = np.abs(h.q).max(axis=0)
     assert np.abs(h.q[:, [1, 3, 5]]).max() <= 1e-12 * np.abs(one).max()  # bending 2, torsion 1, 3
@@ -197,8 +243,8 @@ def test_two_identical_trains_together_are_twice_one():
     tr = axle_train("hslm-a2")
     V = 280 / 3.6
     opts = AnalysisOptions(position=0.4)
-    both = tt.maxima(tt.history(line, tr, tt.SecondTrain(tr, E, "same", 0.0), V, 20, True), opts)
-    one = tt.maxima(tt.history(line, tr, None, V, 20, True), opts)
+    both = tt.maxima(tt.history(line, tr, tt.SecondTrain(tr, E, "same", 0.0), V, 20), opts)
+    one = tt.maxima(tt.history(line, tr, None, V, 20), opts)
     for k in ("max_displacement", "max_acceleration", "max_twist"):
         assert both[k] == pytest.approx(2 * one[k], rel=1e-12)
     assert one["max_twist"] > 0.0
@@ -209,8 +255,8 @@ def test_swapping_the_tracks_mirrors_the_output_line():
     d = deck(modes=2, tmodes=2)
     a, b = short_train(), short_train("two", 2, 15.0, 150e3)
     V = 210 / 3.6
-    h1 = tt.history(d.on_line(E), a, tt.SecondTrain(b, -E, "opposite", 4.0), V, 10, True)
-    h2 = tt.history(d.on_line(-E), a, tt.SecondTrain(b, E, "opposite", 4.0), V, 10, True)
+    h1 = tt.history(d.on_line(E), a, tt.SecondTrain(b, -E, "opposite", 4.0), V, 10)
+    h2 = tt.history(d.on_line(-E), a, tt.SecondTrain(b, E, "opposite", 4.0), V, 10)
     for y in (E, 0.0, -1.0):
         m1 = tt.maxima(h1, AnalysisOptions(position=0.45, output_eccentricity=y))
         m2 = tt.maxima(h2, AnalysisOptions(position=0.45, output_eccentricity=-y))

@@ -143,7 +143,7 @@ class ProgressBar:
         now = time.perf_counter()
         if self.enabled and (now - self._last >= self.min_interval or self.done >= self.total):
             self._last = now
-            self._draw(now)
+            self._draw()
 
     def __call__(self, done: int, total: int | None = None) -> None:
         """``progress(done, total)`` callback form; ``total`` updates the total if given."""
@@ -174,7 +174,7 @@ class ProgressBar:
         head = f"{self.label} " if self.label else ""
         return f"{head}[{bar}] {self.done}/{self.total} {100 * frac:5.1f}% {eta_s}"
 
-    def _draw(self, now=None) -> None:
+    def _draw(self) -> None:
         try:
             self.stream.write("\r" + self.text())
             self.stream.flush()

@@ -27,16 +27,13 @@ left (the single-train window of SPEC §8 extended to both).
 
 Each train's modal history is exact (:mod:`trainbridge.solvers.moving_loads`):
 
-* any structure: the exact propagation under the cubic Hermite forcing of
-  :func:`~trainbridge.solvers.moving_loads.response` (forcing error ``<= 1e-7``), one mode at
-  a time (a one-mode view of the structure, read where the shape is largest), on a mirrored
-  view ``phi(L - x)`` of the structure for the opposite direction. Each train is padded with
-  one axle of zero load so that both trains share the same window and time grid;
-* sine modes (one simply supported span, bending and torsion ``sin(n pi x / L)``), on request
-  (``closed_form=True``, the oracle of the tests): the closed form
-  :func:`~trainbridge.solvers.moving_loads.modal_history` at any times; a train in the
-  opposite direction sees ``sin(n pi (L - u) / L) = (-1)^(n+1) sin(n pi u / L)``, so its
-  modal coordinates are the forward ones times ``(-1)^(n+1)``.
+The exact propagation under the cubic Hermite forcing of
+:func:`~trainbridge.solvers.moving_loads.response` (forcing error ``<= 1e-7``), one mode at
+a time (a one-mode view of the structure, read where the shape is largest), on a mirrored
+view ``phi(L - x)`` of the structure for the opposite direction. Each train is padded with
+one axle of zero load so that both trains share the same window and time grid. On sine
+modes the tests check it against the closed form
+:func:`~trainbridge.solvers.moving_loads.modal_history` (to ``1e-7``).
 
 Sampling of the maxima
 ----------------------
@@ -159,20 +156,6 @@ class _OneMode:
 
 
 @dataclass(frozen=True, eq=False)
-class _SineGroup:
-    """Modes ``sin(n pi x / L)``, ``n = 1..K``, unit amplitude (for the closed form)."""
-
-    sine_span: float
-    omegas: np.ndarray
-    dampings: np.ndarray
-    modal_masses: np.ndarray
-
-    @property
-    def modes(self):
-        return int(self.omegas.size)
-
-
-@dataclass(frozen=True, eq=False)
 class _Padded:
     """A train with its axles shifted ``shift`` [m] back and one zero-load axle at ``tail`` [m]."""
 
@@ -234,25 +217,6 @@ def _highest_frequency(line, speed: float) -> float:
     else:
         forced = shape_table(line).wavenumber * speed / (2.0 * math.pi)
     return max(float(np.max(line.frequencies)), forced)
-
-
-def _sine_history(run: _Run, groups, times):
-    from ..solvers.moving_loads import modal_history
-
-    M = int(run.line.modes)
-    q = np.zeros((times.size, M))
-    qdd = np.zeros_like(q)
-    tau = times - run.entry
-    om, ze, mm = (np.asarray(v, float) for v in (run.line.omegas, run.line.dampings, run.line.modal_masses))
-    for idx, L, n, a in groups:
-        if not np.any(a):
-            continue
-        g = _SineGroup(L, om[idx], ze[idx], mm[idx])
-        qg, _, qddg = modal_history(g, run.train, run.speed, tau)
-        f = a * ((-1.0) ** (n + 1) if run.opposite else 1.0)
-        q[:, idx] = qg * f
-        qdd[:, idx] = qddg * f
-    return q, qdd
 
 
 def _general_history(run: _Run, padded, times):
@@ -318,7 +282,7 @@ def _runs(structure, first, second: SecondTrain | None, speed: float):
 
 
 def history(structure, first, second: SecondTrain | None, speed: float,
-            samples_per_period: int = SAMPLES_PER_PERIOD, closed_form: bool = False) -> TwoTrackHistory:
+            samples_per_period: int = SAMPLES_PER_PERIOD) -> TwoTrackHistory:
     """Exact modal histories of the first train (on ``structure``'s line) and ``second`` at ``speed``.
 
     Parameters
@@ -332,9 +296,6 @@ def history(structure, first, second: SecondTrain | None, speed: float,
         The first train's speed [m/s].
     samples_per_period : int
         Time samples per period of the fastest component (module docstring).
-    closed_form : bool
-        Sine modes: the closed form instead of the per-mode propagation (the same to 1e-7,
-        exact to rounding, about 4.5 times slower on HSLM trains: used as the oracle in the tests).
     """
     if int(samples_per_period) < 4:
         raise InputError("samples_per_period", "must be at least 4")
@@ -348,13 +309,9 @@ def history(structure, first, second: SecondTrain | None, speed: float,
     times = np.linspace(0.0, t_end, n + 1)
     parts = []
     for r in runs:
-        groups = _sine_groups(r.line) if closed_form else None
-        if groups is not None:
-            parts.append(_sine_history(r, groups, times))
-        else:
-            # shift the axles by the entry time, pad so that the window ends at t_end
-            padded = _padded(r.train, r.speed * r.entry, r.speed * (t_end - tail) - L)
-            parts.append(_general_history(r, padded, times))
+        # shift the axles by the entry time, pad so that the window ends at t_end
+        padded = _padded(r.train, r.speed * r.entry, r.speed * (t_end - tail) - L)
+        parts.append(_general_history(r, padded, times))
     q = sum(p[0] for p in parts)
     qdd = sum(p[1] for p in parts)
     return TwoTrackHistory(times, q, qdd, tuple(parts), structure)

@@ -103,7 +103,7 @@ EXTRAPOLATE_PREDICTOR = True
 """Newton starts each step from the contact forces extrapolated linearly, ``2 F_n - F_n-1``."""
 
 
-def _check(bridge, vehicle, speed, options):
+def _check(bridge, vehicle, speed):
     from ..trains.vehicle import Vehicle
 
     if not isinstance(vehicle, Vehicle):
@@ -128,7 +128,7 @@ def _integrate(bridge, vehicle, speed, options, store_states=False, cache=None, 
     """
     from . import _unilateral_kernels as K
 
-    _check(bridge, vehicle, speed, options)
+    _check(bridge, vehicle, speed)
     c_h = hertz_of(options)
     dt = time_step(bridge, vehicle, speed, options, c_h)
     t_end = end_time(bridge, vehicle.positions, speed)
@@ -150,7 +150,7 @@ def _integrate(bridge, vehicle, speed, options, store_states=False, cache=None, 
         rail = np.ascontiguousarray(np.asarray(profile.elevation(x), dtype=float))
     else:
         rail = np.zeros((0, na))  # smooth rails (the kernel reads no rail)
-    u0, v0, a0 = initial_state(vehicle, bridge, speed, profile, c_h, delta0)
+    u0, v0, a0 = initial_state(vehicle, speed, profile, c_h, delta0)
     perm = prep.perm
     u, v, a = u0[perm].copy(), v0[perm].copy(), a0[perm].copy()
     nm = bridge.modes
@@ -335,7 +335,7 @@ def sweep_rows(bridge, vehicle, speeds, options=None, progress=None, workers=Non
         return []
     cache = {}
     c_h = hertz_of(options)
-    _check(bridge, vehicle, speeds[0], options)
+    _check(bridge, vehicle, speeds[0])
     dt0 = time_step(bridge, vehicle, speeds[0], options, c_h)
     cache[(dt0, c_h)] = prepare_vehicle(vehicle, dt0, c_h)
 

@@ -174,7 +174,7 @@ def prepare_vehicle(vehicle, dt: float, c_h: float) -> _Prepared:
     )
 
 
-def initial_state(vehicle, bridge, speed, profile, c_h, delta0):
+def initial_state(vehicle, speed, profile, c_h, delta0):
     """Quasi-static equilibrium of the train on the rail at t = 0 (zeros on a smooth rail)."""
     n = vehicle.n_dofs
     t = vehicle.n_internal

@@ -235,7 +235,7 @@ class Assembly:
             f += force * self._row(point, n)
         return M, C, K, f, names, others, wheels
 
-    def transformation(self, n: int, names: list[str]):
+    def transformation(self, n: int):
         """Master-slave elimination of the articulations: full DOFs ``y = T x``.
 
         Returns ``T`` (n, n_masters) and the list of master DOF indices.
@@ -276,7 +276,7 @@ class Assembly:
         if not wheels:
             raise InputError("train.cars", f"{self.name!r} has no wheelset")
         n = len(names)
-        T, masters = self.transformation(n, names)
+        T, masters = self.transformation(n)
         wheel_idx = [b.index for b in wheels]
         # masters: internal ones first (in order), then the wheels (never slaves: wheels are point masses
         # that are not articulated)
@@ -351,7 +351,7 @@ def bogie(asm: Assembly, name: str, centre: float, mass: float, inertia: float, 
     return bg
 
 
-def conventional_car(asm: Assembly, name: str, front_centre: float, car, *, rear_car=None) -> tuple[Body, Body, Body]:
+def conventional_car(asm: Assembly, name: str, front_centre: float, car) -> tuple[Body, Body, Body]:
     """A conventional car (paper Fig. 3, power car): a car-body on two bogies.
 
     ``car`` holds the data (attributes as :class:`~trainbridge.trains.eurostar_data.CarData`):
