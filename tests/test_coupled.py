@@ -18,6 +18,7 @@ import math
 import numpy as np
 import pytest
 from _contract import ROW_FIELDS_SPEC
+from _coupled_states import simulate_with_states
 from scipy.integrate import solve_ivp
 
 from trainbridge import Bridge, InputError
@@ -251,7 +252,7 @@ def test_sprung_mass_yang_lin_2005_closed_form():
     kv = mv * (2 * math.pi * 1.5) ** 2  # 1.5 Hz vehicle
     V = 10.0
     veh = sim_train("yang-lin", [0.0], mv * GRAVITY, 0.0, mv, kv, 0.0)
-    res, states = coupled._simulate(bridge, veh, V, AnalysisOptions(time_step=1e-3), True)
+    res, states = simulate_with_states(bridge, veh, V, AnalysisOptions(time_step=1e-3))
     t = res.time
     on = t <= L / V
     wb = bridge.omegas[0]
@@ -362,7 +363,7 @@ def _energy_balance(c):
     mw, mt, k, P = 2000.0, 3000.0, 4e6, 100e3
     veh = sim_train("e", [0.0], P, mw, mt, k, c)
     V = 50.0
-    res, st = coupled._simulate(bridge, veh, V, AnalysisOptions(kinematics="exact", time_step=2e-4), True)
+    res, st = simulate_with_states(bridge, veh, V, AnalysisOptions(kinematics="exact", time_step=2e-4))
     t = res.time
     on = (V * t >= 0) & (V * t <= bridge.span)
     t, st, F = t[on], st[on], res.contact_forces[on, 0]

@@ -19,6 +19,7 @@ from trainbridge.solvers.shapes import tabulate
 from trainbridge.structures import ContinuousBeam
 from trainbridge.structures.torsion import TorsionalDeck, max_twist
 from _contact_helpers import sim_vehicle
+from _coupled_states import simulate_with_states
 
 L, MASS, N0 = 25.0, 22000.0, 6.0
 GJ, IP = 1.46e10, 112500.0
@@ -167,7 +168,7 @@ def test_eccentric_sim_against_independent_integration():
     v = sim_vehicle(pos, 170e3, 2000.0, 6000.0, 2.0e6, 2.0e4)
     view = deck().on_line(e)
     opts = AnalysisOptions(time_step=2e-4, output_eccentricity=-e, position=0.4)
-    res, states = coupled._simulate(view, v, speed, opts, True)
+    res, states = simulate_with_states(view, v, speed, opts)
     ref = _reference(e, speed, pos, 170e3, 2000.0, 6000.0, 2.0e6, 2.0e4, res.time)
     x = 0.4 * L
     c = np.array([math.sin(math.pi * x / L), math.sin(2 * math.pi * x / L),

@@ -354,12 +354,14 @@ def simulate(bridge, vehicle, speed: float, options=None):
     holds ``min_contact_force_ratio_filtered`` (= the raw minimum, permanent contact) and
     ``lift_off_duration`` (0.0), so that ``row()`` has the full contract (SPEC §8, §10).
     """
-    return _simulate(bridge, vehicle, speed, options, False)
+    return _simulate(bridge, vehicle, speed, options)
 
 
-def _simulate(bridge, vehicle, speed, options, keep_states, exact=None):
-    """Passage with, if ``keep_states``, the full state history (for tests of invariants);
-    ``exact=False`` forces the Newmark bridge step (default: :func:`exact_modes`)."""
+def _simulate(bridge, vehicle, speed, options, exact=None, states=None):
+    """One passage; ``exact=False`` forces the Newmark bridge step (default: :func:`exact_modes`).
+    ``states``: an optional ``(nt, 2 M + 2 n_c n_m)`` buffer (``n_c`` vehicle components of at
+    most ``n_m`` DOFs, :func:`_pack`) that the kernel fills with the modal coordinates, their
+    rates and each component's DOFs and rates at every time; a smaller buffer is left as it is."""
     from ..passage_result import PassageResult
     from . import _coupled_kernels as K
 
@@ -391,10 +393,7 @@ def _simulate(bridge, vehicle, speed, options, keep_states, exact=None):
     f_out = np.zeros((nt, vehicle.n_axles))
     summary = np.zeros(K.SUMMARY)
     pack = _pack(vehicle)
-    if keep_states:
-        nc, ntm = pack[3].shape[0], pack[3].shape[1]
-        states = np.zeros((nt, 2 * bridge.modes + 2 * nc * ntm))
-    else:
+    if states is None:
         states = np.zeros((1, 1))
     K.passage(starts, steps, counts, speed, float(bridge.length), omega, zeta, mb, out_mat, twist_mat, *shape_args, d, P,
               *pack, options.kinematics == "exact", exact, has_track, r0, r1, r2, True, True,
@@ -427,8 +426,6 @@ def _simulate(bridge, vehicle, speed, options, keep_states, exact=None):
         # the exact modal step, also inside the steps
         result.extra.update({"max_displacement": float(summary[0]), "max_acceleration": float(summary[1])})
     result.extra.update(output_extras(summary, positions, twist_mat.shape[0]))
-    if keep_states:
-        return result, states
     return result
 
 
@@ -489,7 +486,7 @@ def _sweep_rows(bridge, vehicle, speeds, options=None, progress=None, exact=None
         # irregular rails: the profile is sampled in Python, one passage at a time
         rows = []
         for i, v in enumerate(speeds):
-            rows.append(_simulate(bridge, vehicle, v, options, False, exact).row())
+            rows.append(_simulate(bridge, vehicle, v, options, exact).row())
             if progress is not None:
                 progress(i + 1, total)
         return rows
