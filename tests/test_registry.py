@@ -149,3 +149,24 @@ def test_every_structure_satisfies_the_protocol():
     assert not np.any(ss.twist_shapes(x)) and np.any(line.twist_shapes(x))
     # on a deck without torsion every line across it moves alike
     assert np.array_equal(ss.line_shapes(x, 2.0), ss.shapes(x))
+
+
+def test_web_model_lists_follow_the_registry_at_call_time(crawl_model):
+    """The case builder's choices are read when asked, so a model registered after import shows."""
+    from trainbridge.web import engine
+
+    assert "quasi-static" in engine.models()
+    assert "quasi-static" not in engine.history_models() and "quasi-static" not in engine.contact_models()
+    assert {"sim", "dim"} <= set(engine.contact_models()) and "moving-loads" in engine.history_models()
+    unregister("quasi-static")
+    try:
+        assert "quasi-static" not in engine.models()
+    finally:
+        register(crawl_model)
+
+
+def test_web_acceleration_limits_are_the_en1990_values():
+    """EN 1990 A2.4.4.2.1(4)P: 3.5 m/s^2 on ballasted track, 5 m/s^2 with direct fastening."""
+    from trainbridge.web import engine
+
+    assert engine.acceleration_limits() == {"ballasted": 3.5, "direct-fastening": 5.0}

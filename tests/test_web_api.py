@@ -89,6 +89,9 @@ def test_health_and_page(server):
 
     status, body = server.json("GET", "/api/health")
     assert status == 200 and body == {"status": "ok", "version": __version__}
+    # the page's acceleration limits come from the server (EN 1990 A2.4.4.2.1(4)P)
+    status, body = server.json("GET", "/api/limits")
+    assert status == 200 and body["acceleration"] == {"ballasted": 3.5, "direct-fastening": 5.0}
     status, headers, page = server.get("/")
     assert status == 200 and headers["content-type"].startswith("text/html")
     assert b"/static/plotly.min.js" in page

@@ -54,6 +54,7 @@ def test_page_builds_runs_and_draws_a_case(server):
         assert wait_status(page).startswith("Valid: 6 passages")
         assert err.inner_text() == ""
         toml = page.evaluate("caseToml()")
+        drawn = {c: page.locator(f"#deck-drawing .{c}").count() for c in ("point", "check-point")}
         run_and_wait(page)
         traces = page.evaluate("document.getElementById('plot-acc').data.map(t => ({name: t.name, x: t.x, y: t.y}))")
         governing = page.inner_text("#governing")
@@ -70,6 +71,10 @@ def test_page_builds_runs_and_draws_a_case(server):
     assert health["status"] == "ok" and f"version {health['version']}" in version
     assert not errors
     # what the page drew is what the API computes for the TOML the page built
+    # the deck drawing marks the reading points (twice: elevation and plan) and the check's points
+    status, view = server.post_case("/api/case/view", toml)
+    assert status == 200 and view["check_points"]
+    assert drawn == {"point": 2 * len(view["points"]), "check-point": len(view["check_points"])}
     status, api = server.post_case("/api/run", toml)
     assert status == 200
     rows = api["results"]

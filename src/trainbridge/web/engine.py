@@ -11,7 +11,8 @@ change of the library's API lands here and nowhere else:
 * :func:`view` - the bridge of a case to draw: spans, supports, lines, reading points,
   mode shapes with their frequencies;
 * :func:`case_schema` - the JSON Schema of the case file (the form is built from it);
-* :func:`train_library`, :data:`MODELS` - what the case builder offers.
+* :func:`train_library`, :func:`models`, :func:`acceleration_limits` - what the case builder
+  and the results offer.
 
 Units: SI inside; speeds in km/h at this boundary (as in case files and on the page).
 Progress callbacks are ``progress(done, total)`` over all passages; they may raise
@@ -32,20 +33,33 @@ from ..errors import InputError
 _REPORT_LOCK = threading.Lock()  # the report's figures use pyplot, whose state all threads share
 
 
-def _registry():
-    from ..models import MODELS
+def models() -> tuple:
+    """Model names of ``[train] model``, read from the model registry (:mod:`trainbridge.models`)
+    at each call, so that a model registered after import is offered too."""
+    from ..models import capabilities
 
-    return MODELS
+    return tuple(capabilities())
 
 
-MODELS = tuple(_registry())
-"""Model names of ``[train] model``, from the model registry (:mod:`trainbridge.models`)."""
+def history_models() -> tuple:
+    """Models that give a time history (DER and LIR give envelope estimates only)."""
+    from ..models import capabilities
 
-HISTORY_MODELS = tuple(n for n, m in _registry().items() if m.histories)
-"""Models that give a time history (DER and LIR give envelope estimates only)."""
+    return tuple(n for n, c in capabilities().items() if c["histories"])
 
-CONTACT_MODELS = tuple(n for n, m in _registry().items() if m.contact_forces)
-"""Models with wheel-rail contact forces (travelling loads keep F = P)."""
+
+def contact_models() -> tuple:
+    """Models with wheel-rail contact forces (travelling loads keep F = P)."""
+    from ..models import capabilities
+
+    return tuple(n for n, c in capabilities().items() if c["contact_forces"])
+
+
+def acceleration_limits() -> dict:
+    """Deck acceleration limits [m/s^2] per track form, EN 1990 A2.4.4.2.1(4)P (:mod:`trainbridge.codes.en1990_a2`)."""
+    from ..codes.en1990_a2 import ACCELERATION_LIMITS
+
+    return dict(ACCELERATION_LIMITS)
 
 def version() -> str:
     """The installed trainbridge version."""
@@ -113,7 +127,7 @@ def history(case, train: str, speed_kmh: float, position: float | None = None) -
 
     from ..analysis.passage import passage
 
-    if case.model not in HISTORY_MODELS:
+    if case.model not in history_models():
         raise InputError(
             "train.model", f"model {case.model!r} gives envelope estimates only, no time history"
         )
@@ -245,8 +259,8 @@ def describe(case, command: str = "run") -> dict:
         "speeds_kmh": kmh,
         "passages": len(names) * len(kmh),
         "title": ", ".join(parts),
-        "history": case.model in HISTORY_MODELS and case.second is None,
-        "contact_forces": case.model in CONTACT_MODELS,
+        "history": case.model in history_models() and case.second is None,
+        "contact_forces": case.model in contact_models(),
     }
 
 
@@ -279,7 +293,9 @@ def view(case) -> dict:
     "spring" | "file", "stiffness" [N/m] or None}``, ``half_width`` [m] or None,
     ``lines``: the train's track, the second train's and the reading line,
     ``{"name", "eccentricity" [m]}`` from the deck axis, ``points``: the reading points
-    ``{"position" (fraction), "x" [m]}``; ``modes``: ``{"kind": "bending" | "torsion",
+    ``{"position" (fraction), "x" [m]}``; ``check_points``: where ``trainbridge check`` reads
+    the deck (``[check] positions``, or the check's own points), same form, empty without a
+    ``[check]`` table; ``modes``: ``{"kind": "bending" | "torsion",
     "number", "frequency" [Hz], "modal_mass" [kg or kg m^2]}`` with ``shapes`` sampled at
     ``x`` (bending: phi as the structure returns it, downward positive; torsion: the
     rotation theta [rad] of a unit modal coordinate); ``nodes``: for a modes file, the
@@ -336,11 +352,23 @@ def view(case) -> dict:
         "half_width": params.get("half_width"),
         "lines": lines,
         "points": [{"position": p, "x": p * length} for p in reading_points(case)],
+        "check_points": _check_points(case, structure),
         "modes": modes,
         "x": x.tolist(),
         "shapes": shapes,
         "nodes": nodes,
     }
+
+
+def _check_points(case, structure) -> list[dict]:
+    """``[{"position", "x"}]`` of the points the check reads, or ``[]`` for a case without ``[check]``."""
+    if case.check is None:
+        return []
+    from ..analysis.check import reading_positions
+
+    length = float(structure.length)
+    xs = reading_positions(structure, float(case.options.position), case.check.get("positions"))
+    return [{"position": float(x) / length, "x": float(x)} for x in xs]
 
 
 def _samples(length: float, supports) -> "np.ndarray":

@@ -170,10 +170,16 @@ async def health(request: Request):
 async def trains(request: Request):
     return JSONResponse({
         "trains": engine.train_library(),  # [{name, axles, length, total_load, source}]
-        "models": list(engine.MODELS),
-        "history_models": list(engine.HISTORY_MODELS),
-        "contact_models": list(engine.CONTACT_MODELS),
+        "models": list(engine.models()),
+        "history_models": list(engine.history_models()),
+        "contact_models": list(engine.contact_models()),
     })
+
+
+async def limits(request: Request):
+    """Deck acceleration limits [m/s^2] by track form, EN 1990 A2.4.4.2.1(4)P."""
+    return JSONResponse({"acceleration": engine.acceleration_limits(),
+                         "source": "EN 1990 A2.4.4.2.1(4)P"})
 
 
 async def _await_job(job, request: Request | None = None):
@@ -564,6 +570,7 @@ def create_app(data_folder=None, workers: int | None = None, loopback_only: bool
         Route("/static/{name}", static),
         Route("/api/health", health),
         Route("/api/trains", trains),
+        Route("/api/limits", limits),
         Route("/api/run", api_run, methods=["POST"]),
         Route("/api/validate", validate, methods=["POST"]),
         Route("/api/case/parse", parse_case, methods=["POST"]),

@@ -213,7 +213,8 @@ function downloadCase() {
 
 // ---------------------------------------------------------------- start
 async function init() {
-  const [lib, schema] = await Promise.all([api("GET", "/api/trains"), api("GET", "/api/case/schema")]);
+  const [lib, schema, limits] = await Promise.all([api("GET", "/api/trains"), api("GET", "/api/case/schema"), api("GET", "/api/limits")]);
+  setLimits(limits.acceleration);
   state.library = lib.trains.map((t) => t.name).concat(["hslm-b"]);
   state.models = lib.models;
   buildForm(schema);

@@ -3,7 +3,13 @@
 // downloads keep the SI units of `trainbridge run --json`).
 "use strict";
 
-const LIMITS = [[3.5, "limit 3.5 m/s² (ballasted track)", "ballasted"], [5.0, "limit 5 m/s² (direct fastening)", "direct-fastening"]];
+// deck acceleration limits [m/s²] per track form, from /api/limits (EN 1990 A2.4.4.2.1(4)P)
+let LIMITS = [];
+const LIMIT_COLORS = ["#c00", "#e80", "#a0a"];
+const TRACK_WORDS = { "ballasted": "ballasted track", "direct-fastening": "direct fastening" };
+function setLimits(byTrack) {
+  LIMITS = Object.entries(byTrack).map(([k, lim]) => [lim, `limit ${lim} m/s² (${TRACK_WORDS[k] || k})`, k]);
+}
 const PAGE_ROWS = 50;
 const fmt = (x, n = 4) => (typeof x === "number" ? Number(x.toPrecision(n)).toString() : (x === null || x === undefined ? "" : String(x)));
 
@@ -83,7 +89,7 @@ function showRun(run, view) {
   }
   const lo = speeds[0], hi = speeds[speeds.length - 1];
   const span = hi > lo ? [lo, hi] : [lo - 5, hi + 5];
-  for (const [lim, name] of LIMITS) acc.push({ name, x: span, y: [lim, lim], mode: "lines", line: { dash: "dash", color: lim === 3.5 ? "#c00" : "#e80" } });
+  LIMITS.forEach(([lim, name], i) => acc.push({ name, x: span, y: [lim, lim], mode: "lines", line: { dash: "dash", color: LIMIT_COLORS[i % LIMIT_COLORS.length] } }));
   acc.push({ name: `governing: ${g.train} at ${fmt(g.speed_kmh, 6)} km/h`, x: [g.speed_kmh], y: [g.max_acceleration], mode: "markers",
     marker: { size: 14, symbol: "star", color: "#c00" } });
   const layout = (title, y) => ({ title: { text: title }, xaxis: { title: { text: "speed [km/h]" } }, yaxis: { title: { text: y }, rangemode: "tozero" },

@@ -63,6 +63,13 @@ function drawDeck(v) {
     svg.appendChild(svgEl("text", { x, y: yDeck - 16, class: "lbl small point-label", "text-anchor": "middle" },
       `x = ${fmtLen(p.x)} m (${fmtLen(p.position)} L)`));
   }
+  // the points the Eurocode check reads: open diamonds on the deck
+  for (const p of v.check_points || []) {
+    const x = X(p.x);
+    const mark = svgEl("path", { d: `M ${x} ${yDeck - 5} L ${x + 5} ${yDeck} L ${x} ${yDeck + 5} L ${x - 5} ${yDeck} Z`, class: "check-point" });
+    mark.appendChild(svgEl("title", {}, `check reads x = ${fmtLen(p.x)} m (${fmtLen(p.position)} L)`));
+    svg.appendChild(mark);
+  }
   // plan: the deck axis at y = 0, eccentricities to scale (positive toward the top)
   const yAxis = 100 + halfShown * s;
   svg.appendChild(svgEl("text", { x: 4, y: 86, class: "lbl" }, hw ? `plan (half-width ${fmtLen(hw)} m)` : "plan (deck width not given)"));
