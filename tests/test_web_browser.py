@@ -73,7 +73,7 @@ def test_page_builds_runs_and_draws_a_case(server):
     # what the page drew is what the API computes for the TOML the page built
     # the deck drawing marks the reading points (twice: elevation and plan) and the check's points
     status, view = server.post_case("/api/case/view", toml)
-    assert status == 200 and view["check_points"]
+    assert status == 200 and len(view["check_points"]) == 1  # one simply supported span
     assert drawn == {"point": 2 * len(view["points"]), "check-point": len(view["check_points"])}
     status, api = server.post_case("/api/run", toml)
     assert status == 200

@@ -91,12 +91,13 @@ def test_continuous_deck_view_puts_supports_at_the_span_ends(server):
     quarters = [a + f * (b - a) for a, b in ((0.0, 15.0), (15.0, 35.0), (35.0, 50.0)) for f in (0.25, 0.5, 0.75)]
     assert [p["x"] for p in v["check_points"]] == pytest.approx(quarters, abs=1e-12)
     assert [p["position"] for p in v["check_points"]] == pytest.approx([x / 50.0 for x in quarters], abs=1e-12)
-    # [check] positions are drawn where they are; a case without [check] has none
+    # [check] positions are drawn where they are
     status, w = server.post_case("/api/case/view", THREE_SPAN + "positions = [0.2, 0.6]\n")
     assert status == 200, w
     assert [(p["position"], p["x"]) for p in w["check_points"]] == [(0.2, pytest.approx(10.0)), (0.6, pytest.approx(30.0))]
-    _, t = server.post_case("/api/case/view", TORSION)
-    assert t["check_points"] == []
+    # one simply supported span without [check]: the check reads it at the case's one position
+    _, t = server.post_case("/api/case/view", TORSION.replace("positions = [0.25, 0.5]", "position = 0.3"))
+    assert t["check_points"] == [{"position": pytest.approx(0.3), "x": pytest.approx(7.5)}]
 
 
 def test_view_of_a_bad_case_names_the_field(server):

@@ -294,8 +294,7 @@ def view(case) -> dict:
     ``lines``: the train's track, the second train's and the reading line,
     ``{"name", "eccentricity" [m]}`` from the deck axis, ``points``: the reading points
     ``{"position" (fraction), "x" [m]}``; ``check_points``: where ``trainbridge check`` reads
-    the deck (``[check] positions``, or the check's own points), same form, empty without a
-    ``[check]`` table; ``modes``: ``{"kind": "bending" | "torsion",
+    the deck (``[check] positions``, or the check's own points), same form; ``modes``: ``{"kind": "bending" | "torsion",
     "number", "frequency" [Hz], "modal_mass" [kg or kg m^2]}`` with ``shapes`` sampled at
     ``x`` (bending: phi as the structure returns it, downward positive; torsion: the
     rotation theta [rad] of a unit modal coordinate); ``nodes``: for a modes file, the
@@ -361,13 +360,12 @@ def view(case) -> dict:
 
 
 def _check_points(case, structure) -> list[dict]:
-    """``[{"position", "x"}]`` of the points the check reads, or ``[]`` for a case without ``[check]``."""
-    if case.check is None:
-        return []
+    """``[{"position", "x"}]`` of the points ``trainbridge check`` reads the deck at: the
+    ``[check] positions``, or without them the check's own points."""
     from ..analysis.check import reading_positions
 
     length = float(structure.length)
-    xs = reading_positions(structure, float(case.options.position), case.check.get("positions"))
+    xs = reading_positions(structure, float(case.options.position), (case.check or {}).get("positions"))
     return [{"position": float(x) / length, "x": float(x)} for x in xs]
 
 
