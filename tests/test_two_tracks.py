@@ -11,6 +11,8 @@ import math
 
 import numpy as np
 import pytest
+from _cli import run_trainbridge
+from _two_trains_closed_form import closed_form_history
 from scipy.integrate import solve_ivp
 
 from trainbridge import Bridge
@@ -18,12 +20,11 @@ from trainbridge.analysis import two_tracks as tt
 from trainbridge.errors import InputError
 from trainbridge.io.case import parse_case
 from trainbridge.options import AnalysisOptions
-from trainbridge.solvers.moving_loads import modal_history, response
+from trainbridge.solvers.moving_loads import response
 from trainbridge.structures import ContinuousBeam
 from trainbridge.structures.torsion import TorsionalDeck
 from trainbridge.trains.axles import AxleTrain
 from trainbridge.trains.library import axle_train
-from _cli import run_trainbridge
 
 L, MASS, N0 = 25.0, 22000.0, 6.0
 GJ, IP = 1.46e10, 112500.0
@@ -38,50 +39,6 @@ def short_train(name="four", n=4, spacing=18.7, load=170e3):
 def deck(modes=3, tmodes=3, damping=0.02):
     b = Bridge(span=L, mass_per_length=MASS, frequency=N0, damping=damping, modes=modes)
     return TorsionalDeck(b, GJ, IP, tmodes, torsion_damping=damping)
-
-
-def closed_form_history(structure, first, second, speed, times):
-    """The closed form on sine modes, written here: per mode group ``sin(n pi x / L)``,
-    :func:`modal_history` of each train from its entry time; the opposite train sees
-    ``sin(n pi (L - u) / L) = (-1)^(n+1) sin(n pi u / L)``. Returns ``(q, qddot, parts)``."""
-    from dataclasses import dataclass
-
-    @dataclass(frozen=True)
-    class Group:
-        sine_span: float
-        omegas: np.ndarray
-        dampings: np.ndarray
-        modal_masses: np.ndarray
-
-        @property
-        def modes(self):
-            return int(self.omegas.size)
-
-    parts = []
-    for run in tt._runs(structure, first, second, speed):  # entry times and directions
-        line = run.line
-        M = int(line.modes)
-        Lg = float(line.length)
-        if getattr(line, "sine_span", None) is not None:  # a plain bridge: bending sin(n pi x / L), unit amplitude
-            n_all, amp = np.arange(1, M + 1), np.ones(M)
-            groups = [np.arange(M)]
-        else:
-            _, n_all, amp = line.sine_modes
-            mb = int(line.bending_modes)
-            groups = [g for g in (np.arange(mb), np.arange(mb, M)) if g.size]
-        om, ze, mm = (np.asarray(v, float) for v in (line.omegas, line.dampings, line.modal_masses))
-        q = np.zeros((times.size, M))
-        qdd = np.zeros_like(q)
-        for idx in groups:
-            n = np.asarray(n_all)[idx]
-            assert np.array_equal(n, np.arange(1, idx.size + 1))
-            qg, _, qddg = modal_history(Group(Lg, om[idx], ze[idx], mm[idx]), run.train, run.speed,
-                                        times - run.entry)
-            f = np.asarray(amp)[idx] * ((-1.0) ** (n + 1) if run.opposite else 1.0)
-            q[:, idx] = qg * f
-            qdd[:, idx] = qddg * f
-        parts.append((q, qdd))
-    return sum(p[0] for p in parts), sum(p[1] for p in parts), parts
 
 
 # -- superposition against independent single-train histories ---------------------------------

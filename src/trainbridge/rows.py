@@ -16,6 +16,12 @@ A model may add the optional fields of :data:`OPTIONAL_FIELDS`, always after
 the fields above and in that order. To add one, append its name there and
 document it; :func:`make_row` refuses fields it does not know (typos).
 
+Several output points (``[output] positions`` with more than one entry): the row
+gains ``max_displacement_position`` and ``max_acceleration_position``, the
+points (fractions of the bridge length) where the two maxima occur, and
+``position_of_max_acceleration``, the second under its documented name
+(docs/results.md); :func:`make_row` adds it, no model has to.
+
 This module is a leaf: it imports nothing from trainbridge.
 """
 
@@ -42,6 +48,7 @@ OPTIONAL_FIELDS = (
     "max_bending_moment",  # N m: largest sagging moment at the output points ([output] forces)
     "min_bending_moment",  # N m: most hogging (smallest) moment at the output points
     "max_shear_force",  # N: largest |V| at the output points
+    "position_of_max_acceleration",  # the same point under the name of the interface contract
 )
 """Fields a model may add after :data:`ROW_FIELDS`, in this order (floats)."""
 
@@ -102,6 +109,8 @@ def make_row(
         "min_contact_force_ratio_filtered": float(min_contact_force_ratio_filtered),
         "lift_off_duration": float(lift_off_duration),
     }
+    if "max_acceleration_position" in optional:
+        optional.setdefault("position_of_max_acceleration", optional["max_acceleration_position"])
     row.update({k: float(optional[k]) for k in OPTIONAL_FIELDS if k in optional})
     return row
 

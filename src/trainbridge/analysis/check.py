@@ -36,6 +36,10 @@ except the ``*_kmh`` fields; deflections positive downward; ``x`` from the entry
 
 from __future__ import annotations
 
+import dataclasses
+import math
+from dataclasses import dataclass
+
 import numpy as np
 
 from ..codes import deformation, en1991_2
@@ -214,6 +218,8 @@ def check(
     comfort_level: str = "very good",
     comfort_deflection_ratio: float | None = None,
     comfort_speed_step_kmh: float = 5.0,
+    max_work: float | None = None,
+    max_memory: float | None = None,
 ) -> CheckResult:
     """Eurocode dynamic check of a deck (any structure) under the HSLM envelope and real trains.
 
@@ -274,97 +280,38 @@ def check(
     comfort_speed_step_kmh : float
         Speed increment [km/h] of the DIM passages of the comfort check.
 
+    max_work, max_memory : float, optional
+        Limits of the estimated cost of the whole check, refused before it runs
+        (:func:`~trainbridge.analysis.check_cost.check_cost`, docs/limits.md).
+
     Returns
     -------
     CheckResult
     """
-    from ..options import AnalysisOptions
-    from ..trains.library import axle_train, expand_names
+    job = plan_check(
+        case, bridge=bridge, line_speed=line_speed, deck=deck, track=track, options=options,
+        damping=damping, maintenance=maintenance, speed_step_kmh=speed_step_kmh, trains=trains,
+        model=model, history=history, real_trains=real_trains, positions=positions, hslm_b=hslm_b,
+        load_distribution=load_distribution, sleeper_spacing=sleeper_spacing, comfort=comfort,
+        comfort_level=comfort_level, comfort_deflection_ratio=comfort_deflection_ratio,
+        comfort_speed_step_kmh=comfort_speed_step_kmh)
+    from .check_cost import check_within_limits
 
-    extra = {}
-    if case is not None:
-        bridge, line_speed, deck, track, options, damping, extra = _from_case(case, damping)
-        ignored = [t for t, present in (("[speeds]", case.speeds is not None),) if present]
-        if case.train_specs and not ("hslm-b" in case.train_specs and len(case.train_specs) == 1):
-            ignored.append("[train]")
-        real_trains = extra.get("trains", real_trains)
-        positions = extra.get("positions", positions)
-        hslm_b = extra.get("hslm_b", hslm_b)
-        load_distribution = extra.get("load_distribution", load_distribution)
-        sleeper_spacing = extra.get("sleeper_spacing", sleeper_spacing)
-        comfort = extra.get("comfort", comfort)
-        comfort_level = extra.get("comfort_level", comfort_level)
-        comfort_deflection_ratio = extra.get("comfort_deflection_ratio", comfort_deflection_ratio)
-    else:
-        ignored = []
-    if bridge is None:
-        raise InputError("bridge", "no bridge given")
-    line, bridge = (bridge, bridge.bending) if bridge.torsion else (None, bridge)
-    if line_speed is None:
-        raise InputError("check.line_speed_kmh", "missing")
-    line_speed = check_positive("check.line_speed_kmh", line_speed)
-    deck, track = deck_type(deck), track_form(track)
-    maintenance_level(maintenance)
-    if comfort or comfort_deflection_ratio is not None:
-        comfort_limit(comfort_level)
-    options = options if options is not None else AnalysisOptions()
-    if not 0.0 < options.position < 1.0:
-        raise InputError("output.position", f"the check needs a point inside the span, got {options.position!r}")
+    check_within_limits(job, max_work=max_work, max_memory=max_memory)  # before the long work
+    if job.n_speeds > job.speeds.size:  # planned on a sample: the speeds now
+        job = dataclasses.replace(job, speeds=check_speeds(job.line_speed, job.speed_step_kmh))
 
-    spans = structure_spans(bridge)
-    simply = is_simply_supported(bridge)
-    if comfort_deflection_ratio is not None:  # bad input before the long work
-        deflection_ratio_limit(comfort_deflection_ratio, max(spans), _arrangement(spans), comfort_limit(comfort_level))
-    l_phi = determinant_length(spans)
-    length = float(bridge.length)
-    xs = reading_positions(bridge, options.position, positions)
-
-    # the universal trains of Table 6.4 (HSLM-B below 7 m) and the real trains
-    names = expand_names(list(trains))
-    use_b = tuple(trains) == HSLM_A_NAMES and needs_hslm_b(spans[0], simply)
-    if use_b:
-        if hslm_b is None:
-            raise InputError(
-                "train.hslm_b_forces",
-                f"the {spans[0]:g} m simply supported span needs HSLM-B (EN 1991-2 6.4.6.1.1, "
-                "Table 6.4): give hslm_b_forces (N) and hslm_b_spacing (d, m) read off the "
-                "standard's HSLM-B figure for this span",
-            )
-        names = ["hslm-b"]
-    real_names = [n for n in expand_names(list(real_trains))] if real_trains else []
-    train_objs = []
-    for n in names + real_names:
-        if n == "hslm-b":
-            train_objs.append(axle_train("hslm-b", span=spans[0], forces=hslm_b[0], spacing=hslm_b[1]))
-        else:
-            train_objs.append(axle_train(n))
-    distributed = load_distribution == "sleepers"
-    if distributed:
-        from ..trains.distribution import distribute
-
-        train_objs = distribute(train_objs, model, "sleepers", sleeper_spacing)
-    elif load_distribution != "point":
-        raise InputError("track.load_distribution", f'must be "point" or "sleepers", got {load_distribution!r}')
-
-    interaction, histories = _model_capabilities(model)
-    histories = histories and bool(history)
-    if bridge.shape_kind == "sine":
-        n0, n3 = bridge.first_frequency, None  # n3 = 9 n0 for sine modes
-        n_modes = max(bridge.modes, modes_required(n0))
-        probe = bridge.replace(damping=0.0, modes=n_modes)
-    else:
-        probe = enough_modes(bridge)
-        n_modes = probe.modes
-        n0, n3 = float(probe.frequencies[0]), float(probe.frequencies[2])
-    zeta_span = _damping_span(deck, spans, interaction)
-    zeta, source = _damping(damping, deck, zeta_span, n0, n_modes, interaction, model)
-    if len(spans) > 1 and damping is None:
-        source += f"; span {zeta_span:g} m, the span of the deck giving the lowest value"
-    b = probe.replace(damping=zeta)
-    if line is not None:  # the deck with torsion again, seen from the loaded track
-        b = _on_line_of(line, b, zeta)
-
-    speeds = check_speeds(line_speed, speed_step_kmh)
+    # the planned job, by the names the rest of the check uses
+    (bridge, line_speed, deck, track, options, maintenance, model, comfort, comfort_level,
+     comfort_deflection_ratio, comfort_speed_step_kmh, speed_step_kmh, ignored, spans, simply,
+     l_phi, length, xs, names, real_names, use_b, hslm_b, train_objs, distributed, histories,
+     n0, n3, n_modes, modes_source, zeta, source, b, speeds) = (
+        job.bridge, job.line_speed, job.deck, job.track, job.options, job.maintenance,
+        job.model, job.comfort, job.comfort_level, job.comfort_deflection_ratio,
+        job.comfort_speed_step_kmh, job.speed_step_kmh, job.ignored, job.spans, job.simply,
+        job.l_phi, job.length, job.xs, job.names, job.real_names, job.use_b, job.hslm_b,
+        job.train_objs, job.distributed, job.histories, job.n0, job.n3, job.n_modes,
+        job.modes_source, job.zeta, job.source, job.b, job.speeds)
     rows = envelope_rows(b, train_objs, speeds, model, options, xs, progress)
     if not rows:
         raise InputError("check", "the sweep returned no results")
@@ -469,6 +416,9 @@ def check(
         "maintenance": maintenance,
         "damping_source": source,
         "frequency_cutoff": frequency_cutoff(n0, n3),
+        "modes_source": modes_source,
+        "modes_case": int(bridge.modes),
+        "modes_required": int(job.required),
         "frequencies": [float(f) for f in b.frequencies],
         "speed_range_kmh": [float(ms_to_kmh(speeds[0])), float(ms_to_kmh(speeds[-1]))],
         "speed_step_kmh": float(speed_step_kmh),
@@ -533,6 +483,7 @@ def check(
         damping=zeta if np.ndim(zeta) == 0 else float(zeta[0]),
         damping_source=source,
         modes=n_modes,
+        modes_source=modes_source,
         max_speed_kmh=round(float(ms_to_kmh(vmax)), 9),
         max_acceleration=float(gov["max_acceleration"]),
         acceleration_limit=a_lim,
@@ -550,6 +501,205 @@ def check(
     )
 
 
+def plan_check(
+    case=None,
+    *,
+    bridge=None,
+    line_speed: float | None = None,
+    deck: str | None = None,
+    track: str | None = None,
+    options=None,
+    damping: float | None = None,
+    maintenance: str = "careful",
+    speed_step_kmh: float = 1.0,
+    trains=HSLM_A_NAMES,
+    model: str = "moving-loads",
+    history: bool = True,
+    real_trains=(),
+    positions=None,
+    hslm_b=None,
+    load_distribution: str = "point",
+    sleeper_spacing: float | None = None,
+    comfort: bool = False,
+    comfort_level: str = "very good",
+    comfort_deflection_ratio: float | None = None,
+    comfort_speed_step_kmh: float = 5.0,
+) -> CheckJob:
+    """The job of :func:`check` before anything long runs: every input validated, the trains
+    (HSLM-A or HSLM-B, the real trains, sleepers), the structure with the check's modes and
+    damping, the speeds and the reading points. The arguments are those of :func:`check`;
+    :func:`~trainbridge.analysis.check_cost.check_cost` estimates the job from it."""
+    from ..options import AnalysisOptions
+    from ..trains.library import axle_train, expand_names
+
+    extra = {}
+    if case is not None:
+        bridge, line_speed, deck, track, options, damping, extra = _from_case(case, damping)
+        ignored = [t for t, present in (("[speeds]", case.speeds is not None),) if present]
+        if case.train_specs and not ("hslm-b" in case.train_specs and len(case.train_specs) == 1):
+            ignored.append("[train]")
+        real_trains = extra.get("trains", real_trains)
+        positions = extra.get("positions", positions)
+        hslm_b = extra.get("hslm_b", hslm_b)
+        load_distribution = extra.get("load_distribution", load_distribution)
+        sleeper_spacing = extra.get("sleeper_spacing", sleeper_spacing)
+        comfort = extra.get("comfort", comfort)
+        comfort_level = extra.get("comfort_level", comfort_level)
+        comfort_deflection_ratio = extra.get("comfort_deflection_ratio", comfort_deflection_ratio)
+        position_given = extra.get("output_position_given", False)
+    else:
+        ignored = []
+        position_given = options is not None and float(options.position) != 0.5
+    if bridge is None:
+        raise InputError("bridge", "no bridge given")
+    line, bridge = (bridge, bridge.bending) if bridge.torsion else (None, bridge)
+    if line_speed is None:
+        raise InputError("check.line_speed_kmh", "missing")
+    line_speed = check_positive("check.line_speed_kmh", line_speed)
+    deck, track = deck_type(deck), track_form(track)
+    maintenance_level(maintenance)
+    if comfort or comfort_deflection_ratio is not None:
+        comfort_limit(comfort_level)
+    options = options if options is not None else AnalysisOptions()
+    positions, positions_field = _check_fractions(positions, options)
+    if positions is None and not 0.0 < options.position < 1.0:
+        raise InputError("output.position", f"the check needs a point inside the span, got {options.position!r}")
+
+    spans = structure_spans(bridge)
+    simply = is_simply_supported(bridge)
+    if comfort_deflection_ratio is not None:  # bad input before the long work
+        deflection_ratio_limit(comfort_deflection_ratio, max(spans), _arrangement(spans), comfort_limit(comfort_level))
+    l_phi = determinant_length(spans)
+    length = float(bridge.length)
+    xs = reading_positions(bridge, options.position, positions, positions_field, position_given)
+
+    # the universal trains of Table 6.4 (HSLM-B below 7 m) and the real trains
+    names = expand_names(list(trains))
+    use_b = tuple(trains) == HSLM_A_NAMES and needs_hslm_b(spans[0], simply)
+    if use_b:
+        if hslm_b is None:
+            raise InputError(
+                "train.hslm_b_forces",
+                f"the {spans[0]:g} m simply supported span needs HSLM-B (EN 1991-2 6.4.6.1.1, "
+                "Table 6.4): give hslm_b_forces (N) and hslm_b_spacing (d, m) read off the "
+                "standard's HSLM-B figure for this span",
+            )
+        names = ["hslm-b"]
+    real_names = [n for n in expand_names(list(real_trains))] if real_trains else []
+    train_objs = []
+    for n in names + real_names:
+        if n == "hslm-b":
+            train_objs.append(axle_train("hslm-b", span=spans[0], forces=hslm_b[0], spacing=hslm_b[1]))
+        else:
+            train_objs.append(axle_train(n))
+    distributed = load_distribution == "sleepers"
+    if distributed:
+        from ..trains.distribution import distribute
+
+        train_objs = distribute(train_objs, model, "sleepers", sleeper_spacing)
+    elif load_distribution != "point":
+        raise InputError("track.load_distribution", f'must be "point" or "sleepers", got {load_distribution!r}')
+
+    interaction, histories = _model_capabilities(model)
+    histories = histories and bool(history)
+    if bridge.shape_kind == "sine":
+        n0, n3 = bridge.first_frequency, None  # n3 = 9 n0 for sine modes
+        required = modes_required(n0)
+        n_modes = max(bridge.modes, required)
+        probe = bridge.replace(damping=0.0, modes=n_modes)
+    else:
+        probe = enough_modes(bridge)
+        n_modes = probe.modes
+        n0, n3 = float(probe.frequencies[0]), float(probe.frequencies[2])
+        required = modes_up_to(probe.frequencies, frequency_cutoff(n0, n3))
+    modes_source = modes_basis(bridge.modes, required, n_modes, frequency_cutoff(n0, n3))
+    zeta_span = _damping_span(deck, spans, interaction)
+    zeta, source = _damping(damping, deck, zeta_span, n0, n_modes, interaction, model)
+    if len(spans) > 1 and damping is None:
+        source += f"; span {zeta_span:g} m, the span of the deck giving the lowest value"
+    b = probe.replace(damping=zeta)
+    if line is not None:  # the deck with torsion again, seen from the loaded track
+        b = _on_line_of(line, b, zeta)
+
+    speeds, n_speeds = _planned_speeds(line_speed, speed_step_kmh)
+    return CheckJob(bridge=bridge, line=line, line_speed=line_speed, deck=deck, track=track,
+                    options=options, maintenance=maintenance, model=model, history=history,
+                    comfort=comfort, comfort_level=comfort_level,
+                    comfort_deflection_ratio=comfort_deflection_ratio,
+                    comfort_speed_step_kmh=comfort_speed_step_kmh, speed_step_kmh=speed_step_kmh,
+                    ignored=ignored, spans=spans, simply=simply, l_phi=l_phi, length=length, xs=xs,
+                    names=names, real_names=real_names, use_b=use_b, hslm_b=hslm_b,
+                    train_objs=train_objs, distributed=distributed, interaction=interaction,
+                    histories=histories, n0=n0, n3=n3, n_modes=n_modes, required=required,
+                    modes_source=modes_source, zeta=zeta, source=source, b=b, speeds=speeds,
+                    n_speeds=n_speeds)
+
+
+PLANNED_SPEEDS = 100_000
+"""Most speeds :func:`plan_check` builds; beyond, a sample of them stands for all in the estimate
+(the check builds them once the estimate is within the limits)."""
+
+
+def _planned_speeds(line_speed: float, step_kmh: float):
+    """``(speeds, n)``: the check's speeds [m/s] (:func:`~trainbridge.codes.en1991_2.check_speeds`)
+    and how many there are; above :data:`PLANNED_SPEEDS` an even sample of 200 of them."""
+    vmax = round(ms_to_kmh(max_design_speed(line_speed)), 9)
+    step = check_positive("check.speed_step_kmh", step_kmh)
+    start = ms_to_kmh(en1991_2.MIN_CHECK_SPEED)
+    start = start if vmax > start else 0.5 * vmax
+    n = math.floor((vmax - start) / step + 1e-9) + 2  # the design speed may be one more
+    if n <= PLANNED_SPEEDS:
+        v = check_speeds(line_speed, step_kmh)
+        return v, int(v.size)
+    return kmh_to_ms(np.linspace(start, vmax, 200)), int(n)
+
+
+@dataclass(frozen=True, eq=False)
+class CheckJob:
+    """What :func:`check` computes, planned by :func:`plan_check` (SI units; ``speeds`` [m/s],
+    ``xs`` the reading points [m]; ``b`` the structure as analysed, ``bridge`` as given, ``line``
+    the deck with torsion seen from the loaded track or None)."""
+
+    bridge: object
+    line: object
+    line_speed: object
+    deck: object
+    track: object
+    options: object
+    maintenance: object
+    model: object
+    history: object
+    comfort: object
+    comfort_level: object
+    comfort_deflection_ratio: object
+    comfort_speed_step_kmh: object
+    speed_step_kmh: object
+    ignored: object
+    spans: object
+    simply: object
+    l_phi: object
+    length: object
+    xs: object
+    names: object
+    real_names: object
+    use_b: object
+    hslm_b: object
+    train_objs: object
+    distributed: object
+    interaction: object
+    histories: object
+    n0: object
+    n3: object
+    n_modes: object
+    required: object
+    modes_source: object
+    zeta: object
+    source: object
+    b: object
+    speeds: object
+    n_speeds: object
+
+
 # -- structure geometry --------------------------------------------------------------
 def structure_spans(structure) -> list[float]:
     """Span lengths [m] between consecutive supports, entry to exit."""
@@ -563,21 +713,65 @@ def is_simply_supported(structure) -> bool:
     return tuple(structure.support_kinds or ()) == ("pinned", "pinned")
 
 
-def reading_positions(structure, position: float, positions=None) -> list[float]:
-    """Positions [m] where the response is read (see :func:`check`)."""
+def _check_fractions(positions, options):
+    """``(fractions, field)``: the reading points the check was given, as fractions of the
+    bridge length, and the key that gave them (``[check] positions`` or ``[output] positions``);
+    ``(None, None)`` when neither was given. Both given and different: InputError (one set of
+    reading points, never one half used)."""
+    given = getattr(options, "positions", None)
+    if positions is not None and given is not None:
+        a, b = [float(p) for p in positions], [float(p) for p in given]
+        if len(a) != len(b) or not np.allclose(a, b, rtol=0.0, atol=1e-12):
+            raise InputError(
+                "output.positions",
+                f"the check reads [check] positions = {a!r}; [output] positions = {b!r} differs: "
+                "give the reading points once",
+            )
+    if positions is not None:
+        return positions, "check.positions"
+    if given is not None:
+        return given, "output.positions"
+    return None, None
+
+
+def reading_positions(structure, position: float, positions=None, field: str | None = None,
+                      position_given: bool = False) -> list[float]:
+    """Positions [m] where the response is read (see :func:`check`).
+
+    ``positions`` (fractions of the length, from ``field``): exactly those points. Otherwise
+    ``position`` for one simply supported span; for any other deck the midpoint and quarter
+    points of every span, with ``position`` added when it was given (``position_given``)."""
     L = float(structure.length)
     if positions is not None:
+        field = field or "check.positions"
         xs = [float(p) * L for p in positions]
         if not xs or any(not 0.0 < p < 1.0 for p in positions):
-            raise InputError("check.positions", f"expected fractions of the bridge length inside (0, 1), got {positions!r}")
+            raise InputError(field, f"the check needs fractions of the bridge length inside (0, 1), got {list(positions)!r}")
         return xs
     if is_simply_supported(structure) and len(structure_spans(structure)) == 1:
         return [position * L]
     sup = np.asarray(structure.support_positions, dtype=float)
     out = []
     for a, c in zip(sup[:-1], sup[1:]):
-        out += [a + f * (c - a) for f in (0.25, 0.5, 0.75)]
+        out += [float(a + f * (c - a)) for f in (0.25, 0.5, 0.75)]
+    x = float(position) * L
+    if position_given and not np.any(np.isclose(out, x, rtol=0.0, atol=1e-9 * L)):
+        out = sorted(out + [x])
     return out
+
+
+def modes_up_to(frequencies, cutoff: float) -> int:
+    """Number of the modes of ``frequencies`` [Hz] (ascending) up to ``cutoff`` [Hz], at least 3
+    (n3 enters the cut-off)."""
+    return max(3, int(np.searchsorted(np.asarray(frequencies, dtype=float), cutoff, side="right")))
+
+
+def modes_basis(case_modes: int, required: int, used: int, cutoff: float) -> str:
+    """Which modes the check keeps and why, in one phrase (text, JSON and report)."""
+    rule = f"EN 1990 A2.4.4.2.1(4)P asks for the {required} up to {cutoff:.4g} Hz"
+    if used == case_modes:
+        return f"the case's {used} modes ({rule})"
+    return f"{used} modes: {rule}, more than the case's {case_modes}"
 
 
 def span_index(structure, xs) -> list[int]:
@@ -600,7 +794,8 @@ def enough_modes(structure):
         n3 = float(f[2]) if f.size >= 3 else None
         cut = frequency_cutoff(float(f[0]), n3) if n3 is not None else None
         if cut is not None and f[-1] > cut:
-            keep = max(3, int(np.searchsorted(f, cut, side="right")))
+            # never fewer than the structure's own modes: the case asked for them
+            keep = max(structure.modes, modes_up_to(f, cut))
             return s if keep == s.modes else s.replace(modes=keep, damping=0.0)
         if m >= MAX_CHECK_MODES or s.max_modes is not None:
             if cut is not None and f[-1] >= cut:
@@ -636,24 +831,28 @@ def _at(options, x, length):
 
 # -- the envelope over trains, speeds and reading points ------------------------------
 def envelope_rows(structure, trains, speeds, model, options, xs, progress=False) -> list[dict]:
-    """One row per train and speed: the sweep row at the reading point of the largest
-    acceleration, with ``position_m`` [m] of that point, ``y_stat`` [m] (static crawl of the
-    same train there) and ``dynamic_ratio`` = max over the points of ``max_displacement /
-    y_stat``.
+    """One row per train and speed: the sweep row with the largest acceleration over the reading
+    points ``xs`` [m], with ``position_m`` [m] of that point, ``y_stat`` [m] (static crawl of the
+    same train there) and ``dynamic_ratio`` = max over the points of ``max |w| / y_stat``.
+    With several points ``max_displacement`` is the largest over them and the row gains the
+    points of both maxima (``max_displacement_position``, ``max_acceleration_position``,
+    ``position_of_max_acceleration``: fractions of the length).
 
-    One sweep per reading point gives each point's maxima (the ratio needs the displacement
-    at every point, not only the largest over the points). On a deck with torsion the twist
-    (a few hundred rows read at every sample, the expensive part) is read in one sweep only:
-    with travelling loads one more sweep over all the points at once (the twist on the grid of
-    the finest of the points' sweeps), the sweeps per point on ``structure.without_twist()``; with the
-    other models the sweep at the first point (a passage does not depend on where it is read).
-    The rows equal those of one sweep per point with the twist in each (the envelope before):
-    to 1e-12 (tested); on shapes other than sines the twist to the solver's forcing tolerance
-    (1e-8 measured: the sweep over all points keeps the modes of all of them, whose grid is
-    finer than that of a point that does not read some of them).
+    Travelling loads on a deck without torsion: every point in one passage per train and speed
+    (:func:`_rows_in_one_pass`). Otherwise one sweep per reading point; on a deck with torsion
+    the twist (a few hundred rows read at every sample, the expensive part) is read in one sweep
+    only: with travelling loads one more sweep over all the points at once (the twist on the
+    grid of the finest of the points' sweeps), the sweeps per point on ``structure.without_twist()``;
+    with the other models the sweep at the first point (a passage does not depend on where it
+    is read). The rows equal those of one sweep per point with the twist in each: to 1e-12
+    (tested); on shapes other than sines the twist to the solver's forcing tolerance (1e-8
+    measured: the sweep over all points keeps the modes of all of them, whose grid is finer
+    than that of a point that does not read some of them).
     """
     from ..solvers.static import static_max_deflection
 
+    if _one_pass(structure, model, xs):
+        return _rows_in_one_pass(structure, trains, speeds, options, xs, progress)
     L = float(structure.length)
     twist_once = has_torsion(structure) and len(xs) > 1
     separate = _twist_swept_apart(structure, model, xs)
@@ -668,21 +867,77 @@ def envelope_rows(structure, trains, speeds, model, options, xs, progress=False)
             r["position_m"] = float(x)
             r["y_stat"] = y[r["train"]]
             r["dynamic_ratio"] = r["max_displacement"] / r["y_stat"] if r["y_stat"] > 0.0 else None
+            if len(xs) > 1:
+                r["max_displacement_position"] = r["max_acceleration_position"] = float(x) / L
         if merged is None:
             merged = rows
             continue
         for i, r in enumerate(rows):
             m = merged[i]
             ratio = max([v for v in (m["dynamic_ratio"], r["dynamic_ratio"]) if v is not None], default=None)
+            disp = max((m, r), key=lambda q: q["max_displacement"])
+            disp = (disp["max_displacement"], disp["max_displacement_position"])
             if r["max_acceleration"] > m["max_acceleration"]:
                 merged[i] = m = r
             m["dynamic_ratio"] = ratio
+            m["max_displacement"], m["max_displacement_position"] = disp
     merged = merged or []
     if separate:
         twist = _twist_all_points(structure, trains, speeds, model, options, xs, progress)
     if twist is not None:
-        merged = [_with_twist(r, tw) for r, tw in zip(merged, twist)]
+        merged = [dict(r, max_twist=float(tw)) for r, tw in zip(merged, twist)]
+    if len(xs) > 1:
+        merged = [_ordered(dict(r, position_of_max_acceleration=r["max_acceleration_position"]))
+                  for r in merged]
     return merged
+
+
+def _one_pass(structure, model, xs) -> bool:
+    """True when :func:`envelope_rows` reads every point in one passage (travelling loads, a deck
+    without torsion, several points)."""
+    return len(xs) > 1 and not has_torsion(structure) and get_model(model, "model").name == "moving-loads"
+
+
+def _rows_in_one_pass(structure, trains, speeds, options, xs, progress=False) -> list[dict]:
+    """The rows of :func:`envelope_rows` from one passage per train and speed that reads every
+    point: the deflection and acceleration rows of the points, and as a second set of outputs
+    (the solver's twist rows, whose largest ``|row @ q|`` it locates like a deflection) the
+    deflection rows divided by each point's static deflection of the train, whose largest value
+    is ``dynamic_ratio`` itself (max over time and points of ``|w_j| / y_stat,j``). Every value is
+    an exact maximum of the solver, as the sweep per point gives it."""
+    import dataclasses
+
+    from ..solvers.moving_loads import sweep_outputs, tlm_row
+    from ..solvers.shapes import output_matrix
+    from ..solvers.static import static_max_deflection
+    from .progress import make_progress
+
+    L = float(structure.length)
+    fractions = tuple(float(x) / L for x in xs)
+    R = output_matrix(structure, dataclasses.replace(options, positions=fractions))
+    v = np.atleast_1d(np.asarray(speeds, dtype=float))
+    bar = make_progress(progress, len(trains) * v.size, "moving-loads")
+    rows = []
+    try:
+        for j, t in enumerate(trains):
+            y = np.array([static_max_deflection(structure, t, x) for x in xs])
+            loaded = y > 0.0
+            ratio_rows = R[loaded] / y[loaded, None] if loaded.any() else None
+            for start in range(0, v.size, 64):
+                part = v[start:start + 64]
+                for s, o in zip(part, sweep_outputs(structure, t, part, R, ratio_rows)):
+                    ia, iw = int(o[4]), int(o[3])
+                    r = tlm_row(t.name, s, o[0], o[1], max_displacement_position=fractions[iw],
+                                max_acceleration_position=fractions[ia])
+                    r.update(position_m=float(xs[ia]), y_stat=float(y[ia]),
+                             dynamic_ratio=float(o[2]) if ratio_rows is not None else None)
+                    rows.append(r)
+                if bar is not None:
+                    bar.set(j * v.size + min(start + 64, v.size))
+    finally:
+        if bar is not None:
+            bar.close()
+    return rows
 
 
 def _twist_swept_apart(structure, model, xs) -> bool:
@@ -693,7 +948,10 @@ def _twist_swept_apart(structure, model, xs) -> bool:
 
 def envelope_sweeps(structure, model, xs) -> int:
     """Sweeps of the whole envelope :func:`envelope_rows` computes: one per reading point, plus
-    the twist's own one where it is read apart."""
+    the twist's own one where it is read apart; one in all when every point is read in one
+    passage."""
+    if _one_pass(structure, model, xs):
+        return 1
     return len(xs) + int(_twist_swept_apart(structure, model, xs))
 
 
@@ -715,12 +973,11 @@ def _twist_all_points(structure, trains, speeds, model, options, xs, progress) -
     return [r["max_twist"] for r in _sweep_rows(structure, trains, speeds, model, opts, progress)]
 
 
-def _with_twist(row: dict, twist: float) -> dict:
-    """``row`` with ``max_twist``, its fields in the order of the result rows
-    (:data:`~trainbridge.rows.ROW_FIELDS`, then the optional fields, then the check's own)."""
+def _ordered(row: dict) -> dict:
+    """``row`` with its fields in the order of the result rows (:data:`~trainbridge.rows.ROW_FIELDS`,
+    then the optional fields, then the check's own)."""
     from ..rows import OPTIONAL_FIELDS, ROW_FIELDS
 
-    row = dict(row, max_twist=float(twist))
     order = [k for k in ROW_FIELDS + OPTIONAL_FIELDS if k in row]
     return {**{k: row[k] for k in order}, **{k: v for k, v in row.items() if k not in order}}
 
@@ -966,6 +1223,7 @@ def _from_case(case, damping):
     extra = {k: table[k] for k in ("trains", "positions", "comfort", "comfort_level",
                                    "comfort_deflection_ratio") if k in table}
     raw = getattr(case, "raw", None) or {}
+    extra["output_position_given"] = "position" in (raw.get("output") or {})
     tt = raw.get("train") or {}
     if "hslm_b_forces" in tt and "hslm_b_spacing" in tt:
         extra["hslm_b"] = (tt["hslm_b_forces"], float(tt["hslm_b_spacing"]))

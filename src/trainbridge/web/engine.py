@@ -294,7 +294,8 @@ def view(case) -> dict:
     ``lines``: the train's track, the second train's and the reading line,
     ``{"name", "eccentricity" [m]}`` from the deck axis, ``points``: the reading points
     ``{"position" (fraction), "x" [m]}``; ``check_points``: where ``trainbridge check`` reads
-    the deck (``[check] positions``, or the check's own points), same form; ``modes``: ``{"kind": "bending" | "torsion",
+    the deck (``[check]`` or ``[output] positions``, or the check's own points), same form;
+    ``modes``: ``{"kind": "bending" | "torsion",
     "number", "frequency" [Hz], "modal_mass" [kg or kg m^2]}`` with ``shapes`` sampled at
     ``x`` (bending: phi as the structure returns it, downward positive; torsion: the
     rotation theta [rad] of a unit modal coordinate); ``nodes``: for a modes file, the
@@ -361,11 +362,16 @@ def view(case) -> dict:
 
 def _check_points(case, structure) -> list[dict]:
     """``[{"position", "x"}]`` of the points ``trainbridge check`` reads the deck at: the
-    ``[check] positions``, or without them the check's own points."""
-    from ..analysis.check import reading_positions
+    ``[check]`` or ``[output] positions``, or without them the check's own points."""
+    from ..analysis.check import _check_fractions, reading_positions
 
-    length = float(structure.length)
-    xs = reading_positions(structure, float(case.options.position), (case.check or {}).get("positions"))
+    options = case.options
+    fractions, field = _check_fractions((case.check or {}).get("positions"), options)
+    given = "position" in ((getattr(case, "raw", None) or {}).get("output") or {})
+    bending = getattr(structure, "deck", None)
+    bending = bending.bending if bending is not None else structure
+    length = float(bending.length)
+    xs = reading_positions(bending, float(options.position), fractions, field, given)
     return [{"position": float(x) / length, "x": float(x)} for x in xs]
 
 
