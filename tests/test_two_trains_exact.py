@@ -10,6 +10,7 @@ could be up to 4.9e-4 low.
 
 import numpy as np
 import pytest
+from _two_trains_closed_form import closed_form_maxima_history
 
 from trainbridge import Bridge
 from trainbridge.options import AnalysisOptions
@@ -23,7 +24,10 @@ FINE = 3000
 
 
 def _reference(structure, first, second, speed, options, closed_form):
-    h = tt.history(structure, first, second, speed, samples_per_period=FINE, closed_form=closed_form)
+    if closed_form:
+        h = closed_form_maxima_history(structure, first, second, speed, FINE)
+    else:
+        h = tt.history(structure, first, second, speed, samples_per_period=FINE)
     return tt.maxima(h, options)
 
 
