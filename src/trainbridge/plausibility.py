@@ -55,11 +55,6 @@ RANGES = {
         "damping ratio of a railway deck: 0.5-2.5 % (EN 1991-2 Table 6.6) plus up to "
         "about 1 % (Eq. 6.13); at 1 the deck is critically damped",
     ),
-    "bridge.modal_masses": Range(
-        "kg", (10.0, 1e10), (1000.0, 1e7),
-        "the modal mass of a bending mode is about half the deck's mass (m L / 2): "
-        "25 kg for 0.5 m of a 100 kg/m deck to 1e9 kg for 2000 m of 1e6 kg/m",
-    ),
     "bridge.length": Range(
         "m", (0.5, 20_000.0), (2.0, 5000.0),
         "a bridge crossed by a train, entry to exit; the longest railway viaducts are "
@@ -199,7 +194,7 @@ MAX_TORSION_MODES = 100
 def check_bridge(params: dict, notes: list) -> None:
     """Plausibility of validated ``[bridge]`` values, before the structure is built: every
     span and the span ratio, every per-span mass, the first frequency (given or derived,
-    of every form), every mode frequency and modal mass, the torsion frequency, the
+    of every form), every mode frequency, the torsion frequency, the
     damping, and the cost of finding the modes."""
     if _is_number(params.get("span")):
         check("bridge.span", params["span"], notes)
@@ -207,7 +202,6 @@ def check_bridge(params: dict, notes: list) -> None:
     _check_span_ratio(params.get("spans"), notes)
     _check_each("bridge.mass_per_length", params.get("mass_per_length"), notes)
     _check_each("bridge.frequencies", params.get("frequencies"), notes, "bridge.frequency")
-    _check_each("bridge.modal_masses", params.get("modal_masses"), notes)
     n0 = first_frequency(params)
     if n0 is not None:
         name = "bridge.frequency" if params.get("frequency") is not None else "bridge.bending_stiffness"
@@ -305,7 +299,8 @@ STRUCTURE_FIELDS = {
 
 def check_structure(structure, kind: str, notes: list) -> None:
     """Plausibility of a built structure (the length of a modes file, the derived first
-    frequency of a continuous deck): its length and its lowest frequency."""
+    frequency of a continuous deck): its length, its lowest frequency and, for a modes
+    file, the deck mass each modal mass stands for."""
     length_field, frequency_field = STRUCTURE_FIELDS.get(kind, ("bridge", "bridge"))
     length = getattr(structure, "length", None)
     if _is_number(length):
@@ -313,6 +308,28 @@ def check_structure(structure, kind: str, notes: list) -> None:
     freqs = getattr(structure, "frequencies", None)
     if freqs is not None and len(freqs) and all(_is_number(float(f)) for f in freqs):
         check("bridge.frequency", float(min(freqs)), notes, name=frequency_field)
+    if kind == "modes":
+        _check_modal_masses(structure, notes)
+
+
+def _check_modal_masses(structure, notes: list) -> None:
+    """A modal mass only means something with the scale of its shape (mass-normalised
+    shapes have 1 kg): the mean deck mass it stands for, ``M_i / int phi_i^2 dx`` (exact
+    for a uniform deck), is range-checked as ``bridge.mass_per_length``."""
+    x = [float(v) for v in structure.positions]
+    table = structure.table
+    r = RANGES["bridge.mass_per_length"]
+    for i, mass in enumerate(float(v) for v in structure.modal_masses):
+        phi = [float(v) for v in table[:, i]]
+        integral = sum(0.5 * (phi[k] ** 2 + phi[k + 1] ** 2) * (x[k + 1] - x[k])
+                       for k in range(len(x) - 1))
+        m = mass / integral if integral > 0.0 else math.inf
+        lo, hi = r.refuse
+        if not (lo <= m <= hi):
+            raise InputError(f"bridge.modal_masses[{i}]", f"{mass:.4g} kg with the file's shape of "
+                             f"mode {i + 1} is a deck of {m:.4g} kg/m (M / int phi^2 dx), outside "
+                             f"{_bounds(lo, hi, ' kg/m')}: {r.reason}")
+        check("bridge.mass_per_length", m, notes, name=f"bridge.modal_masses[{i}] (as kg/m of deck)")
 
 
 def check_train(train, notes: list, field: str = "train.name") -> None:
