@@ -286,8 +286,10 @@ class RailProfile:
 def read_profile_csv(path, field: str = "track.profile") -> RailProfile:
     """Profile from a CSV file: position [m] and deviation [m] (positive down), one sample a line.
 
-    A first line that is not two numbers is the header (optional); blank lines and
-    lines starting with ``#`` are skipped. An empty file, a binary file or a row that
+    Columns are separated by commas, semicolons or tabs, as in a modes file (the first
+    of them found in the first line that is not a comment; with semicolons or tabs a
+    decimal comma is read as a point). A first line that is not two numbers is the
+    header (optional); blank lines and lines starting with ``#`` are skipped. An empty file, a binary file or a row that
     is not two numbers is refused naming ``field`` and the line.
     """
     from .inputfiles import MAX_PROFILE_BYTES, read_text
@@ -295,11 +297,16 @@ def read_profile_csv(path, field: str = "track.profile") -> RailProfile:
     p = Path(path)
     text = read_text(p, field, MAX_PROFILE_BYTES)
     rows = []
+    first = _first_line(text)
+    head = text.splitlines()[first - 1] if first else ""
+    sep = next((d for d in (",", ";", "\t") if d in head), ",")
     for number, line in enumerate(text.splitlines(), start=1):
         line = line.strip()
         if not line or line.startswith("#"):
             continue
-        cells = [c.strip() for c in line.split(",")]
+        cells = [c.strip() for c in line.split(sep)]
+        if sep != ",":
+            cells = [c.replace(",", ".") if "." not in c else c for c in cells]
         try:
             values = [float(c) for c in cells]
         except ValueError:
