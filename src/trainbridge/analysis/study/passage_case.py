@@ -1,6 +1,6 @@
 """Case kind ``"passage"``: one train at one speed over one bridge, parameters named as in
 a case file (``bridge.<key>``, ``train.name`` or ``train.file``, ``train.model``,
-``analysis.<key>``, ``output.position``, ``track.<key>``) plus ``speed_kmh`` [km/h] and
+``analysis.<key>``, ``output.position`` or ``output.positions``, ``track.<key>``) plus ``speed_kmh`` [km/h] and
 optionally ``axles`` (axle numbers whose own minimum ``F/P`` is added to the results)."""
 
 from __future__ import annotations
@@ -154,12 +154,19 @@ def run(params: dict, limits: dict | None = None) -> dict:
     from ..passage import passage
 
     bridge, train, speed, model, options, axles = objects(params)
-    if not get_model(model).histories:  # envelope estimates: no time history, one sweep row
+    several = options.positions is not None and len(options.positions) > 1
+    if not get_model(model).histories or several:
+        # one sweep row: envelope estimates (no time history), or the maxima over several
+        # output points (a passage's histories, hence its row, are those of the first point)
         _check_cost(bridge, train, speed, model, options, limits)
         sweep = get_model(model).load_sweep()
         row = dict(sweep(bridge, train, np.array([speed]), options, None)[0])
+        if axles and get_model(model).histories:
+            res = passage(bridge, train, speed, model, options, **(limits or {}))
+            for a in axles:  # contact forces do not depend on where the deck is read
+                row[f"min_contact_force_ratio_axle_{a}"] = res.axle_min_contact_force_ratio(a)
         for a in axles:
-            row[f"min_contact_force_ratio_axle_{a}"] = 1.0
+            row.setdefault(f"min_contact_force_ratio_axle_{a}", 1.0)
     else:
         res = passage(bridge, train, speed, model, options, **(limits or {}))
         row = res.row()
