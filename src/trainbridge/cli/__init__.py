@@ -34,7 +34,7 @@ class _Parser(argparse.ArgumentParser):
     def error(self, message):
         if message.startswith("argument ") and ": " in message:
             message = message[len("argument "):]  # "--maintenance: invalid choice: ..."
-        self.exit(2, f"trainbridge: error: {message} (see trainbridge {self.prog.split()[-1]} --help)\n"
+        self.exit(2, f"trainbridge: error: {message} (see trainbridge {self.prog.split(None, 1)[-1]} --help)\n"
                   if self.prog != "trainbridge" else f"trainbridge: error: {message}\n")
 
 
