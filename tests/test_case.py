@@ -218,8 +218,18 @@ def test_track_profile_built_through_track_module(tmp_path, write_case):
     """[track] profile is passed to trainbridge.track.profile_from_table with the case folder."""
     from trainbridge import track
     (tmp_path / "r.csv").write_text("x,r\n0,0\n10,0.001\n20,0\n30,0\n")
-    c = load_case(write_case(BASE + '\n[track]\nprofile = "r.csv"\n'))
+    c = load_case(write_case(BASE.replace('"moving-loads"', '"sim"') + '\n[track]\nprofile = "r.csv"\n'))
     assert c.track == {"profile": "r.csv"}
     assert c.options.track is not None
     assert abs(float(np.asarray(c.options.track.elevation(np.array([10.0])))[0]) - 0.001) < 1e-12
     del track
+
+
+@pytest.mark.parametrize("table, field", [('profile = "r.csv"', "track.profile"),
+                                          ('spectrum = "german-low"', "track.spectrum")])
+def test_rail_irregularities_refused_for_constant_loads(tmp_path, write_case, table, field):
+    """Travelling loads do not feel the rail: a profile given there would be read and ignored."""
+    (tmp_path / "r.csv").write_text("x;r\n0;0\n10;0,001\n20;0\n30;0\n")
+    with pytest.raises(InputError) as e:
+        load_case(write_case(BASE + f"\n[track]\n{table}\n"))
+    assert e.value.field == field and "'sim' or 'dim'" in str(e.value)

@@ -23,7 +23,7 @@ import numpy as np
 
 from .. import plausibility as pl
 from ..errors import InputError
-from ..models import get_model, models_with, quoted
+from ..models import MODELS, get_model, models_with, quoted
 from ..structures.factory import make_bridge, params_of
 from .schema import MAX_SPEEDS, TABLES, CaseFile, validate_case
 
@@ -198,6 +198,17 @@ def _check_outputs_for_model(model: str, params: dict, options, second=None) -> 
                          f"{quoted(models_with('reading_points'))} ({model!r} reads one point)")
 
 
+def _check_track_for_model(model: str, raw_track, options, second=None) -> None:
+    """Rail irregularities act through the wheels: refused for the models of constant loads
+    (the rail profile would be read and then have no effect)."""
+    if options.track is None or second is not None or get_model(model).contact_forces:
+        return
+    key = "track.profile" if isinstance(raw_track, dict) and "profile" in raw_track else "track.spectrum"
+    raise InputError(key, f"rail irregularities need a model with wheel-rail "
+                     f"contact forces, {quoted(tuple(n for n, m in MODELS.items() if m.contact_forces))} "
+                     f"({model!r} moves constant loads, on which a rail profile has no effect)")
+
+
 def _on_line(bridge, eccentricity: float):
     """The structure seen by a train at ``eccentricity`` (unchanged without torsion modes)."""
     from ..structures.torsion import on_line
@@ -293,6 +304,7 @@ def parse_case(data: dict, base_dir=None, command: str = "run", path=None) -> Ca
     options = _options(cf, data.get("track"), base)
     second = _second_train(tt, base, model, params)
     _check_outputs_for_model(model, params, options, second)
+    _check_track_for_model(model, data.get("track"), options, second)
     return Case(
         path=Path(path) if path is not None else None,
         bridge=bridge,
