@@ -233,3 +233,10 @@ def test_rail_irregularities_refused_for_constant_loads(tmp_path, write_case, ta
     with pytest.raises(InputError) as e:
         load_case(write_case(BASE + f"\n[track]\n{table}\n"))
     assert e.value.field == field and "'sim' or 'dim'" in str(e.value)
+
+
+def test_rail_profile_refused_with_two_trains(tmp_path, write_case):
+    (tmp_path / "r.csv").write_text("x,r\n0,0\n10,0.001\n20,0\n30,0\n")
+    with pytest.raises(InputError) as e:
+        load_case(write_case(BASE + '\n[train.second]\nname = "ice2"\n[track]\nprofile = "r.csv"\n'))
+    assert e.value.field == "track.profile"

@@ -201,7 +201,7 @@ def _check_outputs_for_model(model: str, params: dict, options, second=None) -> 
 def _check_track_for_model(model: str, raw_track, options, second=None) -> None:
     """Rail irregularities act through the wheels: refused for the models of constant loads
     (the rail profile would be read and then have no effect)."""
-    if options.track is None or second is not None or get_model(model).contact_forces:
+    if options.track is None or get_model(model).contact_forces:  # two trains: moving-loads only
         return
     key = "track.profile" if isinstance(raw_track, dict) and "profile" in raw_track else "track.spectrum"
     raise InputError(key, f"rail irregularities need a model with wheel-rail "
