@@ -604,7 +604,9 @@ def enough_modes(structure):
             raise InputError(
                 "bridge.modes",
                 f"the {s.modes} modes reach {f[-1]:.4g} Hz, the check needs every mode up to "
-                f"{cut if cut else 30:.4g} Hz (EN 1990 A2.4.4.2.1(4)P): give more modes",
+                f"{cut if cut else 30:.4g} Hz (EN 1990 A2.4.4.2.1(4)P): "
+                + ("give more modes" if s.max_modes is None else
+                   "export the modes up to the first one above it (that mode shows none is missing)"),
             )
         m = min(2 * m + 2, MAX_CHECK_MODES)
         s = structure.replace(modes=m, damping=0.0)
