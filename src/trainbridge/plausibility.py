@@ -200,7 +200,7 @@ MAX_TORSION_MODES = 100
 def check_bridge(params: dict, notes: list) -> None:
     """Plausibility of validated ``[bridge]`` values, before the structure is built: every
     span and the span ratio, every per-span mass, the first frequency (given or derived,
-    of every form), every mode frequency and modal mass, the torsion frequency, the
+    of every form), every mode frequency, the torsion frequency, the
     damping, and the cost of finding the modes."""
     if _is_number(params.get("span")):
         check("bridge.span", params["span"], notes)
@@ -319,7 +319,8 @@ STRUCTURE_FIELDS = {
 
 def check_structure(structure, kind: str, notes: list) -> None:
     """Plausibility of a built structure (the length of a modes file, the derived first
-    frequency of a continuous deck): its length and its lowest frequency."""
+    frequency of a continuous deck): its length, its lowest frequency and, for a modes
+    file, the deck mass each modal mass stands for."""
     length_field, frequency_field = STRUCTURE_FIELDS.get(kind, ("bridge", "bridge"))
     length = getattr(structure, "length", None)
     if _is_number(length):
