@@ -1,6 +1,6 @@
 """Simply supported Euler-Bernoulli beam by modal superposition.
 
-Conventions (SPEC §1-§2)
+Conventions
 ------------------------
 * SI units: span [m], mass per length [kg/m], bending stiffness [N m^2],
   frequencies [Hz], circular frequencies [rad/s].

@@ -32,7 +32,7 @@ class AnalysisOptions:
     time_step : float or None
         Integration time step [s]; ``None`` chooses it automatically.
     contact : {"permanent", "unilateral"}
-        Wheel-rail contact law (SPEC §10).
+        Wheel-rail contact law.
     hertz_constant : float or None
         Hertzian constant ``C_H`` [N/m^1.5] for unilateral contact; ``None``
         takes the documented default.

@@ -1,7 +1,7 @@
 """The time history of one passage, as every solver returns it: :class:`PassageResult`.
 
 Time ``t = 0`` when axle 1 enters the bridge; displacements and accelerations
-positive downward; contact forces compression positive (SPEC conventions of
+positive downward; contact forces compression positive (the conventions of
 the package docstring). Its :meth:`~PassageResult.row` is the result row of
 :mod:`trainbridge.rows`.
 

@@ -1,6 +1,6 @@
 """Vertical rail profiles (track irregularities) under the wheels.
 
-Conventions (SPEC §1, §10)
+Conventions
 --------------------------
 * ``x`` [m] is the position along the track, ``x = 0`` at the bridge entry
   (the left support), increasing in the direction of travel; axle ``k`` is at
@@ -17,7 +17,7 @@ Conventions (SPEC §1, §10)
 Sources
 -------
 * File profiles: two-column CSV (header row, then position [m] and deviation
-  [m]), natural cubic spline (SPEC §10).
+  [m]), natural cubic spline.
 * Random profiles: spectral representation (Shinozuka & Jan 1972,
   "Digital simulation of random processes and its applications", J. Sound
   Vib. 25(1):111-128): ``r(x) = sum_j a_j cos(Omega_j x + theta_j)`` with
@@ -429,7 +429,7 @@ TRACK_KEYS = ("profile", "spectrum", "seed", "wavelengths")
 
 
 def profile_from_table(table: dict, base_dir=None) -> RailProfile | None:
-    """The rail profile of a case file's ``[track]`` table (SPEC §10).
+    """The rail profile of a case file's ``[track]`` table.
 
     Keys: ``profile = "FILE.csv"`` (relative to ``base_dir``), or
     ``spectrum = NAME`` with optional ``seed`` (default 0) and

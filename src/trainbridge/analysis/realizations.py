@@ -1,10 +1,10 @@
-"""Statistics of results over realizations of a random rail profile (SPEC §10).
+"""Statistics of results over realizations of a random rail profile.
 
 A generated profile (``[track] spectrum = ...``, :class:`trainbridge.track.RailProfile`
 with a recipe) is one realization of a random process; a single passage over it
 is one sample. :func:`realization_statistics` runs the passages of ``n``
 independent realizations (same spectrum, band and extent, seeds spawned from the
-profile's) and :func:`summarize_rows` reduces the result rows (SPEC §8) to mean,
+profile's) and :func:`summarize_rows` reduces the result rows to mean,
 sample standard deviation, extremes and percentiles per train and speed.
 """
 
@@ -33,7 +33,7 @@ def summarize_rows(row_sets, percentiles=(5.0, 50.0, 95.0)) -> list[dict]:
     Parameters
     ----------
     row_sets : list of list of dict
-        ``row_sets[i]`` = rows (SPEC §8) of realization ``i``; every
+        ``row_sets[i]`` = rows of realization ``i``; every
         realization has the same trains and speeds in the same order.
     percentiles : sequence of float
         Percentiles [%] to report.

@@ -8,7 +8,7 @@ The case needs ``[bridge]`` (any type; ``damping`` may be omitted: then EN 1991-
 hslm_b_forces``, ``hslm_b_spacing``), from 40 m/s to 1.2 x line speed; ``[speeds]`` is not
 used (the report says so). ``[track] load_distribution = "sleepers"`` is applied.
 
-``--json`` prints exactly the object of SPEC §10 on stdout; without it, a readable
+``--json`` prints exactly the object of docs/results.md on stdout; without it, a readable
 summary. Exit status 0 whether the deck passes or not (the verdict is in the output);
 2 on bad input, with one line on stderr.
 """
@@ -22,7 +22,7 @@ import sys
 def add_arguments(parser) -> None:
     """Arguments of ``trainbridge check``."""
     parser.add_argument("case", metavar="CASE.toml", help="case file with [bridge] and [check] tables")
-    parser.add_argument("--json", action="store_true", help="print the result as one JSON object (SPEC §10)")
+    parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
     parser.add_argument("--report", metavar="FILE.html", help="write a self-contained HTML report")
     parser.add_argument(
         "--speed-step", type=float, default=1.0, metavar="KMH",

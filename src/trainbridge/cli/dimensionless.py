@@ -1,4 +1,4 @@
-"""``trainbridge dimensionless``: minimum contact force of the dimensionless SIM (SPEC §6, §8).
+"""``trainbridge dimensionless``: minimum contact force of the dimensionless SIM.
 
 Example::
 
@@ -23,7 +23,7 @@ from ..analysis.dimensionless.cost import DEFAULT_MAX_MEMORY, DEFAULT_MAX_WORK
 
 
 def add_arguments(parser) -> None:
-    """Options of the sub-command (names as in SPEC §8)."""
+    """Options of the sub-command (names as in docs/results.md)."""
     parser.add_argument("--ld", type=float, required=True, help="span over axle spacing L/d, 0.1 to 50")
     parser.add_argument("--eta", type=float, required=True, help="frequency ratio n_t/n0, 0.01 to 20")
     parser.add_argument("--mu", type=float, required=True, help="mass ratio m_t/(m L), 0 to 1")

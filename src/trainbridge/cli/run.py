@@ -4,7 +4,7 @@
                               [--plot FILE.png] [--plot-contact FILE.png [--axles 1,24,48]]
                               [--quiet]
 
-``--json`` prints exactly the object of SPEC §8 (``{"model": ..., "results":
+``--json`` prints exactly the object of docs/results.md (``{"model": ..., "results":
 [rows]}``, one row per train and speed) and nothing else on stdout; without it
 a readable table with units. ``--history`` writes the time history of one
 speed (the case's single speed, or ``--speed``) of one train (the first, or
@@ -26,9 +26,9 @@ from ..codes.en1990_a2 import BALLASTED_LIMIT as ACCELERATION_LIMIT
 
 
 def add_arguments(parser) -> None:
-    parser.add_argument("case", metavar="CASE.toml", help="case file (SPEC §8)")
+    parser.add_argument("case", metavar="CASE.toml", help="case file")
     parser.add_argument(
-        "--json", action="store_true", help="print the results as JSON (SPEC §8) only"
+        "--json", action="store_true", help="print the results as JSON only"
     )
     parser.add_argument(
         "--history", metavar="FILE.csv", help="write the time history of one passage"

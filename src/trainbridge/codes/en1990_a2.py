@@ -24,10 +24,10 @@ TRACKS = ("ballasted", "direct-fastening")
 
 VERIFICATION = {
     "acceleration_limits": (
-        "EN 1990 A2.4.4.2.1(4)P values 3.5 and 5 m/s^2 as in SPEC §9; not checked against the standard"
+        "EN 1990 A2.4.4.2.1(4)P values 3.5 and 5 m/s^2 as transcribed from a secondary source; not checked against the standard"
     ),
     "modes_and_speeds": (
-        "frequencies up to max(30 Hz, 1.5 n0, n3) and 1.2 x line speed as in SPEC §9; "
+        "frequencies up to max(30 Hz, 1.5 n0, n3) and 1.2 x line speed as transcribed from a secondary source; "
         "the 40 m/s start of the speed range (EN 1991-2 6.4.6.2(3)) is from memory of the "
         "standard, not checked"
     ),

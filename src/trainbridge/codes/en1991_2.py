@@ -53,26 +53,26 @@ LM71_CENTRAL_HALF_WIDTH = 3.2
 
 VERIFICATION = {
     "damping_table_6_6": (
-        "EN 1991-2 Table 6.6 as restated in SPEC §9; the same three expressions appear in an "
+        "EN 1991-2 Table 6.6 as transcribed from a secondary source; the same three expressions appear in an "
         "independent public implementation (Julia function ec1damping found with the search "
         "tool); not checked against the printed standard"
     ),
     "additional_damping_eq_6_13": (
-        "SPEC §9 marks it 'to verify'; not checked against the standard: implemented as "
+        "transcribed from a secondary source and marked there 'to verify'; not checked against the standard: implemented as "
         "written, clipped at 0 (the expression turns negative just below 30 m, "
         "numerator root L = 29.2 m)"
     ),
     "dynamic_factors_phi2_phi3": (
-        "EN 1991-2 6.4.5.2 Eqs. (6.4)/(6.5) as restated in SPEC §9; not checked against the standard"
+        "EN 1991-2 6.4.5.2 Eqs. (6.4)/(6.5) as transcribed from a secondary source; not checked against the standard"
     ),
     "annex_c_real_trains": (
-        "SPEC §9 worked example reproduced (L_phi 20 m, n0 5 Hz, 300 km/h -> phi' 0.6792, "
+        "the worked example of the secondary source reproduced (L_phi 20 m, n0 5 Hz, 300 km/h -> phi' 0.6792, "
         "phi'' 0.0562), tested; the form 1 + phi = 1 + phi' + phi'' or 1 + phi' + 0.5 phi'' "
         "matches the text of the predecessor ENV 1991-3 found on eurocode.us; not checked "
         "against the printed Annex C"
     ),
     "frequency_limits_fig_6_10": (
-        "SPEC §9 marks it 'to verify'; not checked against the standard (the curves are "
+        "transcribed from a secondary source and marked there 'to verify'; not checked against the standard (the curves are "
         "continuous at 20 m to 0.3 %, a consistency check that passes)"
     ),
     "determinant_length_table_6_2": (
@@ -88,7 +88,7 @@ VERIFICATION = {
     ),
     "lm71_eq_6_14": (
         "LM71 (EN 1991-2 6.3.2, Fig. 6.1) and Eq. (6.14) from memory of the standard; not in "
-        "SPEC; informative only (not a pass/fail check)"
+        "the secondary source; informative only (not a pass/fail check)"
     ),
 }
 """What each formula of this module was checked against (shown in the check's report)."""
@@ -134,7 +134,7 @@ def additional_damping(span: float) -> float:
     ``Delta zeta (%) = (0.0187 L - 0.00064 L^2) / (1 - 0.0441 L - 0.0044 L^2 + 0.000255 L^3)``
     for ``L < 30 m`` (Fig. 6.15), 0 otherwise. It accounts for vehicle-bridge interaction
     when moving loads are used. The expression crosses zero at L = 29.2 m; it is
-    clipped at 0 so that it never reduces the damping (SPEC §9: "to verify").
+    clipped at 0 so that it never reduces the damping (marked "to verify" in the source it was transcribed from).
     """
     L = check_positive("bridge.span", span)
     if L >= 30.0:
@@ -200,7 +200,7 @@ def phi_static(l_phi: float, maintenance: str = "careful") -> float:
 
 
 def phi_prime(speed, l_phi: float, n0: float):
-    """``phi'`` of EN 1991-2 Annex C (Eqs. (C.1)-(C.6) as restated in SPEC §9) for a real train at ``speed`` [m/s].
+    """``phi'`` of EN 1991-2 Annex C (Eqs. (C.1)-(C.6) as transcribed from a secondary source) for a real train at ``speed`` [m/s].
 
     ``K = v / (2 L_phi n0)``; ``phi' = K / (1 - K + K^4)`` for ``K < 0.76``, else 1.325.
     Accepts scalars or arrays of speed.
@@ -274,7 +274,7 @@ def frequency_limits(span: float) -> tuple[float, float] | None:
 
     Upper ``94.76 L^-0.748`` (Eq. 6.1); lower ``80 / L`` for 4 <= L <= 20 m (Eq. 6.2) and
     ``23.58 L^-0.592`` for 20 < L <= 100 m (Eq. 6.3). ``None`` outside 4-100 m, where the
-    figure does not apply. (SPEC §9: "to verify".)
+    figure does not apply. (Marked "to verify" in the source it was transcribed from.)
     """
     L = check_positive("bridge.span", span)
     if L < 4.0 or L > 100.0:

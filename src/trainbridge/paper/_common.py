@@ -19,7 +19,7 @@ FIG2_BRIDGE = dict(span=18.7, mass_per_length=11500.0, frequency=7.0, damping=0.
 from ..codes.en1990_a2 import BALLASTED_LIMIT as ACCELERATION_LIMIT  # paper §1
 
 EUROSTAR_NT = 5.84
-"""Eurostar SIM suspension frequency n_t [Hz] (paper §3.2; SPEC §4)."""
+"""Eurostar SIM suspension frequency n_t [Hz] (paper §3.2)."""
 EUROSTAR_MT = 2900.0
 """Eurostar SIM semi-sprung mass m_t [kg] (a whole bogie; paper §3.2)."""
 TALGO_NT = 9.64

@@ -1,6 +1,6 @@
 """Vehicle structure shared by the interaction solvers: independent components, highest frequency.
 
-A :class:`~trainbridge.trains.vehicle.Vehicle` over ``[z_t ; z_w]`` (SPEC §3) usually falls
+A :class:`~trainbridge.trains.vehicle.Vehicle` over ``[z_t ; z_w]`` usually falls
 apart into independent blocks: a power car, an articulated ensemble, a SIM axle. Each block is
 a connected component of the nonzero pattern of its mass, damping and stiffness matrices; the
 solvers condense and integrate them block by block, and skip a block while none of its wheels

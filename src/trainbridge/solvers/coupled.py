@@ -1,4 +1,4 @@
-"""Coupled train-bridge time integration: permanent wheel-rail contact (paper Eq. 1-6; SPEC §3).
+"""Coupled train-bridge time integration: permanent wheel-rail contact (paper Eq. 1-6).
 
 Equations
 ---------
@@ -15,7 +15,7 @@ Contact forces (paper Eq. 6), compression positive:
 Permanent contact: ``z_w,k = A_k q + r(x_k)`` with ``A_k,i = phi_i(x_k)`` on the bridge and 0 on the
 rigid track. Wheel kinematics ``"paper"`` (Eq. 5, default): ``z_w' = A q' + V r'``,
 ``z_w'' = A q'' + V^2 r''``; ``"exact"``: ``z_w' = A q' + V A' q + V r'``,
-``z_w'' = A q'' + 2 V A' q' + V^2 A'' q + V^2 r''`` (SPEC §3, §10). ``r`` is the rail
+``z_w'' = A q'' + 2 V A' q' + V^2 A'' q + V^2 r''``. ``r`` is the rail
 irregularity of ``options.track`` (zero for smooth rails). Signs: displacements and
 accelerations positive downward.
 
@@ -23,7 +23,7 @@ Notes on the formulation:
 
 * With the exact kinematics the wheel velocity jumps by ``V phi'(x) q`` where the deflected deck
   meets the rigid track (abutment kinks); the formula above gives ``z_w''`` without the Dirac
-  impulse of that jump (as SPEC §3 states it), so contact forces stay finite. The physics of the
+  impulse of that jump (as the paper states it), so contact forces stay finite. The physics of the
   kink is what the unilateral (Hertzian) contact model of :mod:`trainbridge.solvers.unilateral`
   resolves.
 * A semi-sprung mass tied to its wheel by a spring follows the *true* wheel displacement
@@ -90,7 +90,7 @@ shortest span; ``options.time_step`` overrides it (absurdly large
 or small steps raise ``InputError("analysis.time_step", ...)``).
 
 Outputs: displacement and acceleration at ``x_out``, every axle's contact force; maxima from
-``t = 0`` until two first-mode periods after the last axle leaves (SPEC §8). Trains with car
+``t = 0`` until two first-mode periods after the last axle leaves. Trains with car
 bodies (``vehicle.carbody_cg``, DIM) also give ``max_carbody_acceleration``: the largest
 ``|z''|`` at the centre of gravity of any car body over the same window [m/s^2]. Unilateral contact
 (``options.contact == "unilateral"``) is delegated to :mod:`trainbridge.solvers.unilateral`.
@@ -352,7 +352,7 @@ def simulate(bridge, vehicle, speed: float, options=None):
     (``options.position`` of the span) and ``contact_forces`` [N], shape ``(nt, n_axles)``, of every
     axle at every time (``F = P`` before an axle's vehicle reaches the bridge). Its ``extra``
     holds ``min_contact_force_ratio_filtered`` (= the raw minimum, permanent contact) and
-    ``lift_off_duration`` (0.0), so that ``row()`` has the full contract (SPEC §8, §10).
+    ``lift_off_duration`` (0.0), so that ``row()`` has the full contract.
     """
     return _simulate(bridge, vehicle, speed, options)
 
@@ -430,7 +430,7 @@ def _simulate(bridge, vehicle, speed, options, exact=None, states=None):
 
 
 def _has_carbodies(vehicle) -> bool:
-    """Rows carry ``max_carbody_acceleration`` for DIM trains (SPEC §13): the SIM has no car bodies."""
+    """Rows carry ``max_carbody_acceleration`` for DIM trains: the SIM has no car bodies."""
     return vehicle.model == "dim" and vehicle.carbody_cg.shape[0] > 0
 
 
@@ -443,7 +443,7 @@ def _row(vehicle, speed, summ, positions, n_twist):
 
 
 def sweep_rows(bridge, vehicle, speeds, options=None, progress=None) -> list[dict]:
-    """Result rows (SPEC §8 contract) of ``vehicle`` at every speed of ``speeds`` [m/s].
+    """Result rows (contract) of ``vehicle`` at every speed of ``speeds`` [m/s].
 
     No histories are stored; speeds run in parallel (threads, one passage each) on smooth rails. Row
     fields: ``train, speed_kmh, max_displacement, max_acceleration, min_contact_force_ratio,

@@ -12,7 +12,7 @@ simply supported span to a train of constant axle loads into
   successive axles add up with the phase lag ``2 pi (d_i - d_k) / lambda``, where
   ``lambda = V / n`` is the wavelength of the excitation.
 
-This module re-derives both factors from the modal equation (SPEC §2) rather than copying
+This module re-derives both factors from the modal equation rather than copying
 the published constants, which could not be checked here; the structure is that of the
 references:
 
@@ -45,7 +45,7 @@ an upper estimate):
   largest static deflection of the crawling train (exact beam formula) plus the
   free-vibration amplitude (an upper estimate of quasi-static plus resonant parts).
 
-Rows follow the row contract of SPEC §8/§10 with contact-force fields 1.0,
+Rows follow the result row (docs/results.md) with contact-force fields 1.0,
 ``min_contact_force_axle`` 1, ``min_contact_force_ratio_filtered`` 1.0 and
 ``lift_off_duration`` 0.0 (no vehicle model).
 

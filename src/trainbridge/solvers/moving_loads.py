@@ -1,6 +1,6 @@
 """Travelling loads (TLM): exact modal response of any structure to constant moving axle loads.
 
-Model (SPEC §2-§3, §11; Frýba, *Vibration of solids and structures under moving
+Model (Frýba, *Vibration of solids and structures under moving
 loads*, 1972, ch. 1; Yang, Yau & Hsu, Eng. Struct. 19 (1997) 936-944)
 --------------------------------------------------------------------
 Constant axle loads ``P_k`` move at speed ``V`` along the track; axle ``k``
@@ -109,7 +109,7 @@ _DETUNE = 1e-8
 # helpers shared by both evaluations
 # ---------------------------------------------------------------------------
 def analysis_duration(structure, train, speed: float) -> float:
-    """End of the analysis window ``t_end = (d_N + length)/V + 2/n0`` [s] (SPEC §8).
+    """End of the analysis window ``t_end = (d_N + length)/V + 2/n0`` [s].
 
     ``d_N`` [m] is the last axle's distance behind the first, ``length`` the
     structure's extent along the track, ``n0`` its first frequency [Hz].
@@ -600,7 +600,7 @@ def sweep_outputs(structure, train, speeds, rows, twist=None,
 def tlm_row(
     train_name: str, speed: float, max_displacement: float, max_acceleration: float, **optional
 ) -> dict:
-    """A result row of the contract (SPEC §8, §10) for travelling loads (F = P)."""
+    """A result row of the contract for travelling loads (F = P)."""
     return make_row(train_name, speed, max_displacement, max_acceleration, **optional)
 
 

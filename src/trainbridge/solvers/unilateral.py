@@ -1,4 +1,4 @@
-"""Unilateral (Hertzian) wheel-rail contact: the wheel may leave the rail (SPEC §10).
+"""Unilateral (Hertzian) wheel-rail contact: the wheel may leave the rail.
 
 Model
 -----
@@ -306,7 +306,7 @@ def simulate(bridge, vehicle, speed, options=None) -> UnilateralResult:
 
 
 def _has_carbodies(vehicle) -> bool:
-    """DIM trains with car bodies: their rows carry ``max_carbody_acceleration`` (SPEC §13)."""
+    """DIM trains with car bodies: their rows carry ``max_carbody_acceleration``."""
     return vehicle.model == "dim" and np.asarray(vehicle.carbody_cg).shape[0] > 0
 
 
@@ -317,7 +317,7 @@ def _default_options(options):
 
 
 def sweep_rows(bridge, vehicle, speeds, options=None, progress=None, workers=None) -> list[dict]:
-    """Result rows (SPEC §8 + §10 fields) for each speed [m/s], without keeping histories.
+    """Result rows (fields) for each speed [m/s], without keeping histories.
 
     The vehicle factorization is shared between speeds with the same step;
     filtered forces are computed on each axle's time on the bridge only

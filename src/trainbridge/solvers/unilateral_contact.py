@@ -1,4 +1,4 @@
-"""Hertzian wheel-rail contact law of the unilateral model, its defaults and its frequencies (SPEC §10).
+"""Hertzian wheel-rail contact law of the unilateral model, its defaults and its frequencies.
 
 ``F = C_H delta^{3/2}`` for a compression ``delta > 0``, ``F = 0`` otherwise (the wheel flies);
 contact forces positive in compression [N], compressions [m], ``C_H`` [N/m^1.5].

@@ -1,4 +1,4 @@
-"""Time step of the unilateral contact model: resolve the wheel on its Hertz spring (SPEC §10).
+"""Time step of the unilateral contact model: resolve the wheel on its Hertz spring.
 
 The default step is the smallest of 1/20 of the period of the stiffest wheel on its linearized
 Hertz spring (so impacts are resolved; the wheel rings near 150 Hz), 1/40 of the period of the

@@ -1,6 +1,6 @@
 """The analysis window of a passage and the instants where axles cross supports.
 
-Conventions (SPEC §1, §8): ``t = 0`` when axle 1 enters the bridge; axle ``k`` is at
+Conventions: ``t = 0`` when axle 1 enters the bridge; axle ``k`` is at
 ``x_k(t) = V t - d_k`` [m] and is on the bridge while ``0 <= x_k <= length``. Maxima are taken
 from ``t = 0`` until two first-mode periods after the last axle has left the bridge.
 """

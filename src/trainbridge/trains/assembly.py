@@ -1,6 +1,6 @@
 """Assembly of train models from rigid bodies, point masses, suspensions and articulations.
 
-A train of the interaction models (paper Figs. 3-4; SPEC §3) is a linear
+A train of the interaction models (paper Figs. 3-4) is a linear
 multibody system moving along the track. This module builds its mass,
 damping and stiffness matrices by assembly, never by hand, and finds the
 static axle loads from the statics of the assembled model.
@@ -19,7 +19,7 @@ Conventions
   point) with a spring ``k`` [N/m] and a viscous dashpot ``c`` [N s/m] acting
   on their relative vertical displacement.
 * An articulation pins two bodies at a common point: the vertical
-  displacement of that point is the same for both bodies (SPEC §3: "the
+  displacement of that point is the same for both bodies (the paper: "the
   secondary suspension links the joints between two adjacent cars with a
   single shared bogie"). It is imposed by master-slave elimination: one DOF
   of the second body (its bounce, or its pitch if the bounce is already
@@ -178,7 +178,7 @@ class Assembly:
 
     def static_load(self, point: Point, force: float) -> None:
         """Add a static vertical load ``force`` [N] (downward positive) at ``point``, e.g. the
-        car-body weight share ``Q`` carried by a SIM half-bogie (SPEC §3)."""
+        car-body weight share ``Q`` carried by a SIM half-bogie."""
         self.loads.append((point, check_finite("train.loads", force)))
 
     # -- matrices -----------------------------------------------------------
@@ -377,7 +377,7 @@ def articulated_ensemble(asm: Assembly, name: str, front_centre: float, cars, bo
     """An articulated (Jacobs-bogie) ensemble of ``len(cars)`` car-bodies on ``len(cars) + 1`` bogies.
 
     Car ``j`` rests on bogies ``j`` and ``j + 1``; adjacent car-bodies are pinned at a joint
-    above their shared bogie, and the joint rests on that bogie's secondary suspension (SPEC §3
+    above their shared bogie, and the joint rests on that bogie's secondary suspension (the paper
     interpretation of paper Fig. 3). ``cars[j]`` gives the car-body data (``front_arm``,
     ``rear_arm``, ``body_mass``, ``body_inertia``); ``bogies[i]`` the data of bogie ``i``
     (bogie mass and inertia, wheelbase, wheelset mass, primary and secondary suspensions).

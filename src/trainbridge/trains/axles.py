@@ -1,6 +1,6 @@
 """Axle layouts: the travelling-loads view of a train.
 
-Conventions (SPEC §1): axle ``k = 1..N``, axle 1 is the front one;
+Conventions: axle ``k = 1..N``, axle 1 is the front one;
 ``positions[k-1] = d_k`` is the distance [m] of axle ``k`` behind axle 1
 (``d_1 = 0``, non-decreasing); ``loads[k-1] = P_k`` is its static axle load [N],
 positive downward (compression on the rail).

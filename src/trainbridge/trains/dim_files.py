@@ -2,7 +2,7 @@
 
 A DIM train file has a top-level ``name`` and a ``cars`` array of tables, front
 to rear. Each entry is one *unit* that does not interact with the others
-(SPEC §3: "power cars do not interact with passenger cars"):
+(the paper, §2: "power cars do not interact with passenger cars"):
 
 * ``type = "conventional"``: a car-body on two bogies (paper Fig. 3, power car).
   Keys ``body_mass`` [kg], ``body_inertia`` [kg m^2], ``front_arm`` and
@@ -10,7 +10,7 @@ to rear. Each entry is one *unit* that does not interact with the others
   ``bogie`` (one table for both bogies) or ``bogies`` (two tables), optional
   ``count`` (repeat the car, default 1) and ``gap``.
 * ``type = "articulated"``: ``n`` car-bodies on ``n + 1`` bogies, adjacent
-  bodies pinned above their shared bogie (SPEC §3). Keys ``bodies`` (array of
+  bodies pinned above their shared bogie. Keys ``bodies`` (array of
   tables with ``mass``, ``inertia``, ``front_arm``, ``rear_arm``) and
   ``bogie`` (one table) or ``bogies`` (``n + 1`` tables), optional ``gap``.
 

@@ -1,7 +1,7 @@
 """Eurostar interaction models: the detailed (DIM) and simplified (SIM) models of the paper.
 
 Museros, Castillo-Linares & Alarcón (2004), §1, Fig. 3 and Table 1; data
-restated in SPEC §4 (:mod:`trainbridge.trains.eurostar_data`).
+of the paper's Table 1 (:mod:`trainbridge.trains.eurostar_data`).
 
 DIM (paper Fig. 3): two conventional power cars (car-body on two bogies, centre
 of gravity midway) and two ensembles of nine articulated passenger cars on
@@ -9,7 +9,7 @@ ten bogies each. Car-bodies and bogies are rigid bodies (bounce, pitch),
 wheelsets point masses; primary suspensions between each wheelset and its
 bogie, secondary suspensions between each bogie centre and the car-body
 point (or articulation joint) above it. Power cars and passenger cars are
-not coupled. Interpretations (SPEC §4): bogie 1 of an ensemble takes the
+not coupled. Interpretations: bogie 1 of an ensemble takes the
 first-car column of Table 1, bogies 2-9 the intermediate-car column, bogie
 10 the last-car column; a bogie's secondary suspension takes that bogie's
 column; the first car's secondary stiffness is 0.9e6 N/m.
@@ -49,7 +49,7 @@ def eurostar_assembly(power=E.POWER_CAR, first=E.FIRST_CAR, intermediate=E.INTER
 
 
 def eurostar_dim(**columns):
-    """Eurostar detailed interaction model (paper Fig. 3, Table 1; SPEC §4): a ``Vehicle``.
+    """Eurostar detailed interaction model (paper Fig. 3, Table 1): a ``Vehicle``.
 
     48 wheelsets, 72 internal DOFs (per power car: car-body and two bogies,
     bounce and pitch; per ensemble: nine car-bodies pinned at eight joints,

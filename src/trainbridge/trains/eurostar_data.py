@@ -1,6 +1,6 @@
 """Eurostar data of the paper's Table 1 (Museros, Castillo-Linares & Alarcón 2004).
 
-Values as restated in SPEC §4. Interpretations (documented in docs/):
+Values of the paper's Table 1. Interpretations (documented in docs/):
 
 * each passenger ensemble has 10 bogies; bogie 1 (front of the first car)
   takes the first-car bogie data, bogies 2-9 (articulations) the intermediate
@@ -59,5 +59,5 @@ def ensemble_cars() -> list[CarData]:
 
 
 def ensemble_bogies() -> list[CarData]:
-    """The data column each of the ten bogies of an ensemble takes (SPEC §4)."""
+    """The data column each of the ten bogies of an ensemble takes."""
     return [FIRST_CAR] + [INTERMEDIATE_CAR] * (N_INTERMEDIATE + 1) + [LAST_CAR]

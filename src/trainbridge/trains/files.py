@@ -1,4 +1,4 @@
-"""User trains from TOML files (SPEC §8).
+"""User trains from TOML files.
 
 SIM-level file (scalars broadcast to every axle)::
 
@@ -111,7 +111,7 @@ def parse_train_table(data: dict, model: str, path=None):
 
 
 def load_train_file(path, model: str = "moving-loads"):
-    """Read a train file (SPEC §8 SIM level, or a DIM consist with ``cars``) for ``model``.
+    """Read a train file (SIM level, or a DIM consist with ``cars``) for ``model``.
 
     ``model`` is a model name or a train kind. Returns an AxleTrain for the kind
     ``"axles"``, a Vehicle for ``"sim"`` / ``"dim"``.

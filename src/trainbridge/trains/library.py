@@ -102,7 +102,7 @@ def eurostar_static_bogie_loads() -> dict[str, list[float]]:
 
 
 def eurostar() -> AxleTrain:
-    """Eurostar (Museros, Castillo-Linares & Alarcón 2004, Fig. 3 and Table 1; SPEC §4).
+    """Eurostar (Museros, Castillo-Linares & Alarcón 2004, Fig. 3 and Table 1).
 
     Formation: power car, two ensembles of nine articulated passenger cars on
     ten bogies each, power car: 48 axles, 386.67 m from first to last axle,

@@ -1,4 +1,4 @@
-"""Simplified interaction model (SIM): one sprung SDOF per axle (paper Fig. 4; SPEC §3).
+"""Simplified interaction model (SIM): one sprung SDOF per axle (paper Fig. 4).
 
 Per axle ``k``: an unsprung wheelset mass ``m_w`` [kg] in contact with the
 rail, a primary suspension ``k_p`` [N/m], ``c_p`` [N s/m], and a semi-sprung
@@ -36,7 +36,7 @@ def _broadcast(field: str, value, n: int, *, positive=False) -> np.ndarray:
 
 def sim_train(name: str, positions, loads, unsprung_mass, sprung_mass, suspension_stiffness,
               suspension_damping):
-    """A SIM train (SPEC §8 train files): scalars broadcast to every axle.
+    """A SIM train (train files): scalars broadcast to every axle.
 
     Parameters
     ----------
@@ -93,7 +93,7 @@ def sim_train(name: str, positions, loads, unsprung_mass, sprung_mass, suspensio
 
 
 def sim_from_dim(vehicle_or_builder, name: str | None = None):
-    """The SIM of a DIM by the paper's rule (§1, last paragraph before §2; SPEC §3).
+    """The SIM of a DIM by the paper's rule (§1, last paragraph before §2).
 
     Each bogie (a body joined to wheelsets by suspensions) is split into equal
     translational masses, one on top of each of its wheelsets; the primary

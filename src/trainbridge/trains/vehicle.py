@@ -1,6 +1,6 @@
 """Vehicles of the interaction models: linear mass-spring-damper systems.
 
-DOF order (SPEC §3): ``[z_t ; z_w]``: the ``n_internal`` internal DOFs
+DOF order: ``[z_t ; z_w]``: the ``n_internal`` internal DOFs
 (car-body and bogie bounce and pitch, SIM semi-sprung masses) first, then one
 vertical DOF per wheelset, axles front to rear. Displacements are positive
 downward and measured from the train's static equilibrium on rigid track;

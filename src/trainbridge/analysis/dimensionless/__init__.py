@@ -1,4 +1,4 @@
-"""Dimensionless simplified interaction model (SIM), paper §3.1 and SPEC §6.
+"""Dimensionless simplified interaction model (SIM), paper §3.1 (docs/interaction.md).
 
 The structure is, by definition, **one simply supported span kept to its first
 mode** ``sin(pi x/L)``: the generalized similarity of the paper (Museros,
@@ -12,7 +12,7 @@ frequency ``n0``, damping ``zeta``). The normalized contact force ``F_k/P``
 then depends only on the fundamental parameters ``eta, mu, mu1, L/d, alpha,
 zeta, zeta_t, N`` (:mod:`.parameters`).
 
-Equations (SPEC §6), with ``tau = n0 t``, ``xi = q/delta``,
+Equations, with ``tau = n0 t``, ``xi = q/delta``,
 ``delta = P/(m L n0^2)``, ``zbar_k = z_t,k/delta`` and ``' = d/dtau``::
 
     xi'' + 4 pi zeta xi' + 4 pi^2 xi = 2 sum_k phi_k F_k/P

@@ -12,7 +12,7 @@ from trainbridge.solvers._compile import njit
 
 @njit(cache=True)
 def newmark_sim(eta, mu, mu1, alpha, zeta, zeta_t, tau_k, h, n_steps):
-    """Newmark average-acceleration integration of the dimensionless SIM (SPEC §6).
+    """Newmark average-acceleration integration of the dimensionless SIM.
 
     Unknowns ``u = [xi, zbar_1..zbar_N]``. Rows (dimensionless time ``tau``)::
 

@@ -65,7 +65,7 @@ class ContactMinimum:
     parameters: dict = field(default_factory=dict)
 
     def as_dict(self) -> dict:
-        """JSON-ready dict (SPEC §8 keys first)."""
+        """JSON-ready dict (keys first)."""
         out = {
             "min_contact_force_ratio": self.min_contact_force_ratio,
             "axle": self.axle,

@@ -1,6 +1,6 @@
 """Dimensional systems with given fundamental parameters, and back (generalized similarity).
 
-The mapping is that of SPEC §6: a simply supported span kept to its first mode
+The mapping is that of the paper's §3.1: a simply supported span kept to its first mode
 ``sin(pi x/L)`` (modal mass ``m L/2``), identical SIM axles at constant spacing.
 """
 
@@ -82,7 +82,7 @@ def dimensional_system(
     load: float | None = None,
     **kwargs,
 ) -> DimensionalSystem:
-    """A dimensional system with the given fundamental parameters (inverse of SPEC §6).
+    """A dimensional system with the given fundamental parameters (inverse of that mapping).
 
     ``m_t = mu m L``, ``m_w = mu1 m_t``, ``k_p = m_t (2 pi eta n0)^2``,
     ``c_p = 4 pi zeta_t m_t eta n0``, ``d = L/ld``, ``V = alpha n0 L``; the
@@ -135,7 +135,7 @@ def fundamental_parameters(
     suspension_damping,
     n_axles,
 ) -> DimensionlessParameters:
-    """The fundamental parameters of a dimensional system (SPEC §6, paper §3.1).
+    """The fundamental parameters of a dimensional system (paper §3.1).
 
     The system is a simply supported span of the given first frequency (its
     first mode only) crossed by ``n_axles`` identical SIM axles at ``spacing``.

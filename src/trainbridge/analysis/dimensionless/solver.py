@@ -1,4 +1,4 @@
-"""One dimensionless passage: the Newmark integration of the SIM equations (SPEC §6).
+"""One dimensionless passage: the Newmark integration of the SIM equations.
 
 Integrator: Newmark's average-acceleration rule (trapezoidal, gamma = 1/2,
 beta = 1/4; second order, unconditionally stable for the frozen-coefficient

@@ -14,7 +14,7 @@ A *study* is a list of *cases*; a case is a flat dict of parameters of one
   ``train.model``, ``analysis.<key>``, ``output.position``, plus
   ``speed_kmh`` and optionally ``axles`` (a list of axle numbers whose own
   minimum ``F/P`` is added as ``min_contact_force_ratio_axle_<k>``); results
-  the SPEC §8 row.
+  the result row (docs/results.md).
 
 Studies are written in TOML (schema in ``docs/studies.md``) or built in Python
 (:class:`Study`). :func:`run_study` validates every case, then runs the cases

@@ -109,7 +109,7 @@ def _check_time_step(bridge, train, speed: float, model: str, options) -> None:
 def objects(params: dict, base_dir="."):
     """Objects of one passage case: ``(bridge, train, speed [m/s], model, options, axles)``.
 
-    Validated by the case-file parser (SPEC §8); the ``[train]`` table is checked
+    Validated by the case-file parser; the ``[train]`` table is checked
     here and resolved through a per-process cache; the time step is checked as
     the solver will check it.
     """
@@ -149,7 +149,7 @@ def validate(params: dict, limits: dict | None = None) -> None:
 
 
 def run(params: dict, limits: dict | None = None) -> dict:
-    """The SPEC §8 row of the passage, plus ``min_contact_force_ratio_axle_<k>``."""
+    """The result row of the passage (docs/results.md), plus ``min_contact_force_ratio_axle_<k>``."""
     from ...models import get_model
     from ..passage import passage
 
