@@ -26,9 +26,10 @@ from trainbridge.options import AnalysisOptions
 from trainbridge.solvers import coupled, shapes
 from trainbridge.solvers import unilateral as U
 from trainbridge.trains.eurostar import eurostar_dim, eurostar_sim
+from trainbridge.structures.protocol import StructureBase
 
 
-class SineDeck:
+class SineDeck(StructureBase):
     """A simply supported span through the general path of the protocol (no sine fast path)."""
 
     def __init__(self, bridge):
@@ -63,7 +64,7 @@ class SineDeck:
         return np.where(self._inside(x), -self._k() ** 2 * np.sin(x[..., None] * self._k()), 0.0)
 
 
-class TwoSpanDeck:
+class TwoSpanDeck(StructureBase):
     """Two equal pinned spans ``l`` (three supports), uniform m, EI: exact modes 1-3.
 
     Mode 1: sin(pi x / l) over both spans (antisymmetric about the middle support);

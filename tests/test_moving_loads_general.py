@@ -23,9 +23,10 @@ from scipy.optimize import brentq
 from trainbridge import AxleTrain, Bridge
 from trainbridge.solvers import moving_loads as ml
 from trainbridge.trains.library import hslm_a
+from trainbridge.structures.protocol import StructureBase
 
 
-class SineShapes:
+class SineShapes(StructureBase):
     """The simply supported span's modes as plain numpy functions, through the general path."""
 
     def __init__(self, bridge):
@@ -55,7 +56,7 @@ class SineShapes:
         return self._mask(x, -self._k() ** 2 * np.sin(x[..., None] * self._k()))
 
 
-class _BeamModes:
+class _BeamModes(StructureBase):
     """Common protocol part: frequencies from ``beta`` roots, modal masses by quadrature."""
 
     def __init__(self, length, mass, stiffness, betas, damping, supports):

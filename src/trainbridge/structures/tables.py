@@ -61,7 +61,10 @@ def _supports(value):
         try:
             out.append(_support(v))
         except PydanticCustomError as exc:
-            raise InputError(f"bridge.supports[{i}]", exc.message()) from None
+            reason = exc.message()
+            if not isinstance(v, str):
+                reason = f"a vertical support stiffness [N/m] {reason}"
+            raise InputError(f"bridge.supports[{i}]", reason) from None
     return tuple(out)
 
 
