@@ -109,7 +109,7 @@ def main(argv: list[str]) -> int:
         e["sigs"] += 1
         e["s"] += r["exclusive"]
     total = sum(e["s"] for e in by.values())
-    print(f"\n| function | signatures | parallel | lines | compile [s] | first needed by |")
+    print("\n| function | signatures | parallel | lines | compile [s] | first needed by |")
     print("|---|---:|:-:|---:|---:|---|")
     for f, e in sorted(by.items(), key=lambda kv: -kv[1]["s"]):
         print(f"| {f} | {e['sigs']} | {'yes' if e['parallel'] else ''} | {e['lines']} | "

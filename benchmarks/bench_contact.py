@@ -18,10 +18,10 @@ import time
 import numpy as np
 
 from trainbridge import Bridge
+from trainbridge.analysis.realizations import realization_statistics
 from trainbridge.options import AnalysisOptions
 from trainbridge.solvers import coupled
 from trainbridge.solvers import unilateral as U
-from trainbridge.analysis.realizations import realization_statistics
 from trainbridge.track import random_profile
 from trainbridge.trains.eurostar import eurostar_dim, eurostar_sim
 

@@ -20,8 +20,6 @@ import argparse
 import math
 import time
 
-import numpy as np
-
 from trainbridge import Bridge
 from trainbridge.options import AnalysisOptions
 from trainbridge.solvers import coupled

@@ -6,8 +6,8 @@ import pytest
 from _cli import run_trainbridge
 from _contract import CHECK_KEYS_SPEC
 
-from trainbridge.codes import en1991_2
 from trainbridge.cli import main
+from trainbridge.codes import en1991_2
 
 CASE = """
 [bridge]

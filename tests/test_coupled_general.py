@@ -25,8 +25,8 @@ from trainbridge import Bridge
 from trainbridge.options import AnalysisOptions
 from trainbridge.solvers import coupled, shapes
 from trainbridge.solvers import unilateral as U
-from trainbridge.trains.eurostar import eurostar_dim, eurostar_sim
 from trainbridge.structures.protocol import StructureBase
+from trainbridge.trains.eurostar import eurostar_dim, eurostar_sim
 
 
 class SineDeck(StructureBase):

@@ -6,10 +6,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from _fe_beam import fe_moving_loads
 
 import trainbridge as tb
 from trainbridge.io.case import load_case
-from _fe_beam import fe_moving_loads
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 

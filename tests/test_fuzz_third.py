@@ -19,11 +19,11 @@ from contextlib import contextmanager, redirect_stderr, redirect_stdout
 import pytest
 
 hypothesis = pytest.importorskip("hypothesis")
+from _web_server import Server  # noqa: E402
 from hypothesis import HealthCheck, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
-
-from _web_server import Server  # noqa: E402
 from test_fuzz import MAX_WORK, toml_value, values  # noqa: E402  (the CLI fuzz's strategies)
+
 from trainbridge.cli import main  # noqa: E402
 
 pytestmark = pytest.mark.slow

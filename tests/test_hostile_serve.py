@@ -15,7 +15,6 @@ import threading
 import time
 
 import pytest
-
 from _web_server import Server
 
 HEAVY = """[bridge]

@@ -22,8 +22,8 @@ from scipy.optimize import brentq
 
 from trainbridge import AxleTrain, Bridge
 from trainbridge.solvers import moving_loads as ml
-from trainbridge.trains.library import hslm_a
 from trainbridge.structures.protocol import StructureBase
+from trainbridge.trains.library import hslm_a
 
 
 class SineShapes(StructureBase):

@@ -6,13 +6,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from _contact_helpers import sim_vehicle
 
 from trainbridge import Bridge
 from trainbridge.options import AnalysisOptions
 from trainbridge.rows import ROW_FIELDS
 from trainbridge.solvers import coupled
 from trainbridge.structures import ContinuousBeam
-from _contact_helpers import sim_vehicle
 
 POS = (0.2, 0.35, 0.5, 0.8)
 

@@ -13,14 +13,14 @@ import math
 
 import numpy as np
 import pytest
+from _modal_reference import modal_ivp
 
 from trainbridge import Bridge
+from trainbridge.options import AnalysisOptions
 from trainbridge.solvers import moving_loads as ml
 from trainbridge.solvers.shapes import output_matrix, twist_rows
-from trainbridge.options import AnalysisOptions
 from trainbridge.structures.torsion import TorsionalDeck, twist_matrix
 from trainbridge.trains.library import hslm_a
-from _modal_reference import modal_ivp
 
 DT = 2e-5
 

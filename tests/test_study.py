@@ -263,8 +263,8 @@ def test_passage_study_export(tmp_path, write_case):
     db = tmp_path / "p.sqlite"
     S.run_study(st, db, workers=1, progress=False)
     from trainbridge import Bridge
-    from trainbridge.options import AnalysisOptions
     from trainbridge.analysis.passage import passage
+    from trainbridge.options import AnalysisOptions
 
     ref = passage(
         Bridge(span=25.0, mass_per_length=22000.0, frequency=6.0, damping=0.01),

@@ -9,6 +9,8 @@ import math
 
 import numpy as np
 import pytest
+from _contact_helpers import sim_vehicle
+from _coupled_states import simulate_with_states
 
 from trainbridge import Bridge
 from trainbridge.errors import InputError
@@ -18,8 +20,6 @@ from trainbridge.solvers import coupled
 from trainbridge.solvers.shapes import tabulate
 from trainbridge.structures import ContinuousBeam
 from trainbridge.structures.torsion import TorsionalDeck, max_twist
-from _contact_helpers import sim_vehicle
-from _coupled_states import simulate_with_states
 
 L, MASS, N0 = 25.0, 22000.0, 6.0
 GJ, IP = 1.46e10, 112500.0

@@ -14,8 +14,7 @@ from trainbridge import Bridge
 from trainbridge.analysis import two_tracks as tt
 from trainbridge.analysis.check import check
 from trainbridge.analysis.check_twist import governing_passages
-from trainbridge.codes.en1991_2 import (LM71_CENTRAL_HALF_WIDTH, LM71_DISTRIBUTED, LM71_POINT_LOAD,
-                                        LM71_POINT_OFFSETS)
+from trainbridge.codes.en1991_2 import LM71_CENTRAL_HALF_WIDTH, LM71_DISTRIBUTED, LM71_POINT_LOAD, LM71_POINT_OFFSETS
 from trainbridge.io.report import render_report
 from trainbridge.options import AnalysisOptions
 from trainbridge.solvers.static import lm71_max_twist, lm71_twist, twist_influence

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from _cli import run_trainbridge
 
 from trainbridge import Bridge
 from trainbridge.analysis import cost as job_cost
@@ -18,7 +19,6 @@ from trainbridge.analysis.sweep import run_case
 from trainbridge.errors import InputError
 from trainbridge.structures.torsion import TorsionalDeck
 from trainbridge.trains.library import axle_train
-from _cli import run_trainbridge
 
 L, MASS, N0, E = 25.0, 22000.0, 6.0, 2.2
 GJ, IP = 1.46e10, 112500.0

@@ -17,7 +17,6 @@ import threading
 import time
 
 import pytest
-
 from _cli import run_trainbridge
 from _web_server import Server
 

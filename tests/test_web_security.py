@@ -19,7 +19,6 @@ import math
 import os
 
 import pytest
-
 from _web_server import Server
 
 BRIDGE = """[bridge]

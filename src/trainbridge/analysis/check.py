@@ -457,8 +457,8 @@ def check(
             if real_names else ""
         ),
         "load_distribution": (
-            f"axle loads distributed over three sleepers (P/4, P/2, P/4, EN 1991-2 6.3.6.1), "
-            f"as asked in [track] load_distribution"
+            "axle loads distributed over three sleepers (P/4, P/2, P/4, EN 1991-2 6.3.6.1), "
+            "as asked in [track] load_distribution"
             if distributed else "point loads (no distribution by rails and sleepers)"
         ),
         "lm71_deflection_by_position": [float(v) for v in lm71],
@@ -1027,8 +1027,7 @@ def lm71_end_rotations(structure, factor: float = 1.0, samples: int = 4001) -> d
     twice on grids 20 and 400 times finer (the total is smooth in the placement near its
     maximum). Returns ``{"entry": theta, "exit": theta}``.
     """
-    from ..codes.en1991_2 import (LM71_CENTRAL_HALF_WIDTH, LM71_DISTRIBUTED, LM71_POINT_LOAD,
-                                  LM71_POINT_OFFSETS)
+    from ..codes.en1991_2 import LM71_CENTRAL_HALF_WIDTH, LM71_DISTRIBUTED, LM71_POINT_LOAD, LM71_POINT_OFFSETS
 
     L = float(structure.length)
     xs = np.linspace(0.0, L, int(samples))

@@ -26,8 +26,6 @@ Conventions: SI units (twist in m over 3 m of track, speeds in m/s except ``*_km
 
 from __future__ import annotations
 
-import numpy as np
-
 from ..codes import deformation
 from ..units import kmh_to_ms, ms_to_kmh
 from .check_result import Check
@@ -72,8 +70,8 @@ def twist_verification(structure, rows, trains, line_speed: float, phi: float, p
     if not has_torsion(structure):
         return None, None
     from ..options import AnalysisOptions
-    from ..solvers.static import lm71_max_twist
     from ..solvers import two_trains as two_tracks
+    from ..solvers.static import lm71_max_twist
 
     e = float(structure.eccentricity)
     lim = deformation.twist_limit(ms_to_kmh(line_speed))

@@ -16,7 +16,6 @@ FIG1_BRIDGE = dict(span=25.0, mass_per_length=22000.0, frequency=6.0, damping=0.
 """Fig. 1 / Fig. 5: 25 m double-track PC box girder, 22 000 kg/m, 6 Hz, 1 %, one mode (paper §1)."""
 FIG2_BRIDGE = dict(span=18.7, mass_per_length=11500.0, frequency=7.0, damping=0.01, modes=1)
 """Fig. 2: 18.7 m single-track PC box girder, 11 500 kg/m, 7 Hz, 1 %, one mode (paper §1)."""
-from ..codes.en1990_a2 import BALLASTED_LIMIT as ACCELERATION_LIMIT  # paper §1
 
 EUROSTAR_NT = 5.84
 """Eurostar SIM suspension frequency n_t [Hz] (paper §3.2)."""

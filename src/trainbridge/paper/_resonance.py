@@ -16,7 +16,6 @@ from ._common import (
     run_cases,
 )
 
-
 COARSE = tuple(float(x) for x in np.arange(0.94, 1.10 + 1e-9, 0.02))
 """Stage 1: speed factors f (V = f n0 d) scanned for the resonance peak."""
 FINE = tuple(float(x) for x in np.arange(-0.02, 0.02 + 1e-9, 0.004))

@@ -19,9 +19,9 @@ AXLES = (1, 5, 13, 25, 37, 44, 48)
 
 def run(ctx: Context) -> FigureOutput:
     """Write fig5.csv (F/P of every axle against time, empty off the bridge) and fig5.png."""
-    from ..options import AnalysisOptions
     from ..analysis.passage import passage
     from ..bridge import Bridge
+    from ..options import AnalysisOptions
     from ..plotting import paper as P
     from ..units import kmh_to_ms
 

@@ -22,10 +22,19 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from ._compile import njit
 
-from ._modal_propagator import (MARGIN, SUB_STEP_PHASE, affine_step, cubic_extrema, locate, poly_derivs,
-                                poly_response, state_at, step_coefficients)
+from ._compile import njit
+from ._modal_propagator import (
+    MARGIN,
+    SUB_STEP_PHASE,
+    affine_step,
+    cubic_extrema,
+    locate,
+    poly_derivs,
+    poly_response,
+    state_at,
+    step_coefficients,
+)
 from ._newmark import correct, modal_step, predict, prewarp
 from ._shape_kernels import evaluate as _eval_shapes
 

@@ -32,8 +32,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from ._compile import njit, prange
 
+from ._compile import njit, prange
 from ._kernel_blocks import (
     MARGIN,
     NEWTON,

@@ -23,6 +23,7 @@ import math
 import types
 
 import numpy as np
+
 from ._compile import njit
 
 MARGIN = 0.01

@@ -31,7 +31,6 @@ import math
 
 from ._compile import njit
 
-
 SERIES_BELOW = 0.5
 """``omega h`` below which the ramp coefficients are summed as power series."""
 

@@ -18,8 +18,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from ._compile import njit
 
+from ._compile import njit
 from ._newmark import correct, correct_from_displacement, modal_step, predict, prewarp
 from ._shape_kernels import evaluate as _eval_shapes
 

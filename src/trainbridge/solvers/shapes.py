@@ -44,9 +44,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..structures.interpolation import quintic_hermite  # noqa: F401  (the numpy twin of the kernels)
-
 from ..errors import InputError
+from ..structures.interpolation import quintic_hermite  # noqa: F401  (the numpy twin of the kernels)
 from .window import support_positions
 
 SHAPE_TOLERANCE = 1e-7

@@ -76,8 +76,8 @@ import math
 
 import numpy as np
 
-from ..rows import OPTIONAL_FIELDS, ROW_FIELDS
 from ..errors import InputError
+from ..rows import OPTIONAL_FIELDS, ROW_FIELDS
 from .shapes import check_structure, output_matrix, tabulate, twist_rows
 from .unilateral_contact import (  # noqa: F401 - the public names of the model live here too
     DEFAULT_FILTER_HZ,

@@ -15,6 +15,7 @@ import numpy as np
 from ..passage_result import PassageResult
 from .unilateral_contact import filter_hz_of
 
+
 @dataclass(frozen=True, eq=False, repr=False)  # the short repr of PassageResult
 class UnilateralResult(PassageResult):
     """A :class:`PassageResult` with per-axle contact data of the unilateral model.

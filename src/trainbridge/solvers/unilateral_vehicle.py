@@ -16,6 +16,7 @@ from ..errors import InputError
 from .condensation import component_labels
 from .unilateral_contact import contact_stiffness
 
+
 @dataclass
 class _Prepared:
     """Per-group dense Newmark operators of the vehicle at one step (see :func:`prepare_vehicle`)."""

@@ -52,7 +52,6 @@ import numpy as np
 
 from ..errors import InputError
 from ..inputfiles import MAX_PROFILE_BYTES, read_text
-
 from ._checks import check_damping, check_modes
 from .protocol import StructureBase
 

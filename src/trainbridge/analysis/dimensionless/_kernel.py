@@ -7,6 +7,7 @@ Imported lazily (only when a dimensionless passage is computed) so that
 import math
 
 import numpy as np
+
 from trainbridge.solvers._compile import njit
 
 
