@@ -91,7 +91,8 @@ def main():
         t_check, res = best_of(lambda: check(case))
 
     print(f"deck: L 20 m, n0 4 Hz, {res.modes} modes, damping {res.damping:.4f}; "
-          f"{res.info['n_passages']} passages ({res.info['speed_range_kmh'][0]:g}-{res.info['speed_range_kmh'][1]:g} km/h)")
+          f"{res.info['n_passages']} passages "
+          f"({res.info['speed_range_kmh'][0]:g}-{res.info['speed_range_kmh'][1]:g} km/h)")
     print(f"trainbridge check --json, whole process (best of 3): {t_cli:.2f} s")
     print(f"check() in process (best of 3):                     {t_check:.2f} s")
 
@@ -155,9 +156,11 @@ def whole_verification():
     parts = [
         ("HSLM-A, 20 m span", dict(bridge=b20)),
         ("HSLM-B (N = 10, d = 3 m; user values), 5 m span", dict(bridge=b5, hslm_b=(10, 3.0))),
-        ("HSLM-A + ice2, talgo350, ave-s103, eurostar", dict(bridge=b20, real_trains=["ice2", "talgo350", "ave-s103", "eurostar"])),
+        ("HSLM-A + ice2, talgo350, ave-s103, eurostar",
+         dict(bridge=b20, real_trains=["ice2", "talgo350", "ave-s103", "eurostar"])),
         ("HSLM-A + comfort (eurostar DIM every 5 km/h)", dict(bridge=b20, comfort=True)),
-        ("all of it (HSLM-A, 4 real trains, comfort)", dict(bridge=b20, comfort=True, real_trains=["ice2", "talgo350", "ave-s103", "eurostar"])),
+        ("all of it (HSLM-A, 4 real trains, comfort)",
+         dict(bridge=b20, comfort=True, real_trains=["ice2", "talgo350", "ave-s103", "eurostar"])),
     ]
     for label, extra in parts:
         t = time.perf_counter()

@@ -142,7 +142,8 @@ def main(argv) -> int:
     print("|---|---:|---:|---:|:-:|")
     for label, t1, t2, same in rows:
         print(f"| {label} | {t1:.2f} | {t2:.2f} | {t1 / t2:.2f}x | {'yes' if same else 'NO'} |")
-    print(f"\nREADME first command: pip install {'(wheel) ' if wheel else '. '}{t_install:.1f} s + reproduce all {t_rep:.1f} s = "
+    print(f"\nREADME first command: pip install {'(wheel) ' if wheel else '. '}{t_install:.1f} s "
+          f"+ reproduce all {t_rep:.1f} s = "
           f"{t_install + t_rep:.1f} s (venv creation {t_venv:.1f} s not counted)")
     site = next(venv.glob("lib/python*/site-packages/trainbridge"))
     print(f"numba cache files in the installed package after the runs: "

@@ -335,7 +335,8 @@ def torsion(one_pass, before=None):
         "four bending modes": lambda tr: kernel_sweep(k, bending, tr, v),
         "four bending modes, 5 more points (6 rows)": lambda tr: kernel_sweep(k, bending, tr, v, six),
         "2 + 2 modes, no twist read": lambda tr: kernel_sweep(k, deck, tr, v, rows),
-        f"2 + 2 modes, twist: the {governing.shape[0]} governing rows": lambda tr: kernel_sweep(k, deck, tr, v, rows, governing),
+        f"2 + 2 modes, twist: the {governing.shape[0]} governing rows":
+            lambda tr: kernel_sweep(k, deck, tr, v, rows, governing),
         f"2 + 2 modes, twist: all {every.shape[0]} rows": lambda tr: kernel_sweep(k, deck, tr, v, rows, every),
     }
     if before is not None:

@@ -41,7 +41,7 @@ from trainbridge.trains.library import hslm_a
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from bench_moving_loads import _kernels_from_git
+from bench_moving_loads import _kernels_from_git  # noqa: E402 (found through the sys.path line above)
 
 SPAN = 24.0
 MASS = 15000.0

@@ -2,8 +2,8 @@
 
 Cubic Hermite elements (DOFs ``w, dw/dx`` at each node, ``w`` positive
 downward), consistent mass, ``w = 0`` at every support and ``dw/dx = 0`` at a
-``"fixed"`` one, a spring ``k`` [N/m] on ``w`` at a support given as a number; eigenpairs by ``scipy.linalg.eigh``. Shares nothing with
-``trainbridge.structures``: it is the reference the exact modes and, later,
+``"fixed"`` one, a spring ``k`` [N/m] on ``w`` at a support given as a number; eigenpairs by
+``scipy.linalg.eigh``. Shares nothing with ``trainbridge.structures``: it is the reference the exact modes and, later,
 the general-shape solvers are checked against.
 
 ``fe_moving_loads`` integrates the FE model under travelling axle loads

@@ -17,7 +17,8 @@ EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "fe_modes_two_span.
 def test_file_of_the_modes_below_30_hz_says_what_to_export(tmp_path):
     text = EXAMPLE.read_text().replace('file = "fe_modes_two_span.csv"',
                                        f'file = "{(EXAMPLE.parent / "fe_modes_two_span.csv").as_posix()}"')
-    text = text.split("[speeds]")[0] + '[check]\nline_speed_kmh = 160.0\ndeck = "prestressed-concrete"\ntrack = "ballasted"\n'
+    text = (text.split("[speeds]")[0]
+            + '[check]\nline_speed_kmh = 160.0\ndeck = "prestressed-concrete"\ntrack = "ballasted"\n')
     (tmp_path / "c.toml").write_text(text)
     with pytest.raises(InputError) as e:
         check(load_case(tmp_path / "c.toml", command="check"))

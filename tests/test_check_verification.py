@@ -84,7 +84,8 @@ def test_end_rotation_two_span_continuous_beam():
     assert rot["entry"] == pytest.approx(rot["exit"], rel=1e-6)  # symmetric deck
     # at least the distributed load on the first span, at most that plus the four point loads
     # at the largest ordinate of the influence line
-    assert 80e3 * (L**3 / (32.0 * EI) - 6.4 * theta.max()) < rot["entry"] < 80e3 * L**3 / (32.0 * EI) + 1e6 * theta.max()
+    assert (80e3 * (L**3 / (32.0 * EI) - 6.4 * theta.max()) < rot["entry"]
+            < 80e3 * L**3 / (32.0 * EI) + 1e6 * theta.max())
 
 
 def test_end_rotation_in_the_result():

@@ -263,7 +263,8 @@ def test_sprung_mass_yang_lin_2005_closed_form():
     q_ref = D / (1 - S**2) * (np.sin(W * t) - S * np.sin(wb * t))
     assert np.max(np.abs(states[on, 0] - q_ref[on])) < 1e-3 * D
     # contact point: u = D/(1-S^2) [ (1 - cos 2Wt)/2 - S/2 (cos (wb-W)t - cos (wb+W)t) ]
-    # undamped oscillator y'' + wv^2 y = wv^2 u, y(0) = y'(0) = 0: each cos(nu t) -> (cos nu t - cos wv t)/(1 - nu^2/wv^2)
+    # undamped oscillator y'' + wv^2 y = wv^2 u, y(0) = y'(0) = 0:
+    # each cos(nu t) -> (cos nu t - cos wv t)/(1 - nu^2/wv^2)
     def resp(nu):
         return (np.cos(nu * t) - np.cos(wv * t)) / (1 - (nu / wv) ** 2)
 

@@ -8,6 +8,8 @@ import numpy as np
 import pytest
 from _cli import run_trainbridge
 from _dimensionless_reference import simulate_reference
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from trainbridge.analysis import dimensionless as D
 from trainbridge.errors import InputError
@@ -250,8 +252,6 @@ def test_cli_bad_input_one_line_status_2():
 
 
 # -- property: the kernel solves the stated equations for any parameters -------------
-from hypothesis import given, settings  # noqa: E402
-from hypothesis import strategies as st
 
 
 @settings(max_examples=8, deadline=None)

@@ -132,7 +132,8 @@ def test_static_deflection_on_a_middle_spring(k):
 
 def test_springs_in_a_bridge_table():
     b = bridge_from_table({"type": "continuous", "spans": [20.0, 24.0, 20.0], "mass_per_length": 12000.0,
-                           "bending_stiffness": 2e10, "supports": ["pinned", 1.2e9, 1200000000, "Pinned"], "damping": 0.02,
+                           "bending_stiffness": 2e10, "supports": ["pinned", 1.2e9, 1200000000, "Pinned"],
+                           "damping": 0.02,
                            "modes": 3})
     assert b.supports == ("pinned", 1.2e9, 1.2e9, "pinned")
     with pytest.raises(InputError) as e:

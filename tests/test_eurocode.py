@@ -74,7 +74,8 @@ def test_table_6_6(deck, span, pct):
 
 def test_table_6_6_continuous_at_20m():
     for deck in en1991_2.DECKS:
-        assert en1991_2.damping_lower_limit(deck, 20.0 - 1e-9) == pytest.approx(en1991_2.damping_lower_limit(deck, 20.0))
+        assert (en1991_2.damping_lower_limit(deck, 20.0 - 1e-9)
+                == pytest.approx(en1991_2.damping_lower_limit(deck, 20.0)))
 
 
 def test_additional_damping_eq_6_13():
@@ -292,7 +293,8 @@ def test_check_governing_values_against_an_independent_integration(result):
     tr = hslm_a(int(result.governing_train.removeprefix("hslm-a")))
     near = [s for s in speeds if 0 < abs(s - result.governing_speed_kmh) <= 4.0 + 1e-9]
     for s in near:
-        assert midspan_maxima(L, m, n0, zetas, tr.positions, tr.loads, s / 3.6)[1] <= result.max_acceleration * (1 + 1e-3)
+        assert (midspan_maxima(L, m, n0, zetas, tr.positions, tr.loads, s / 3.6)[1]
+                <= result.max_acceleration * (1 + 1e-3))
     checked = next(c for c in result.checks if c.name == "deck_acceleration")
     assert checked.limit == 3.5 and checked.passed == (acc[result.governing_train] <= 3.5)
     # phi'_dyn: independent dynamic displacement over independent static crawl, where the check
@@ -404,7 +406,8 @@ def test_report_and_plotting_import_no_analysis_or_solver_module():
 def test_result_exports(result):
     df = result.to_dataframe()
     assert list(df.columns) == ROW_FIELDS_SPEC + ["position_m", "y_stat", "dynamic_ratio"]
-    assert len(df) == len(result.rows) and np.allclose(df["max_acceleration"], [r["max_acceleration"] for r in result.rows])
+    assert len(df) == len(result.rows)
+    assert np.allclose(df["max_acceleration"], [r["max_acceleration"] for r in result.rows])
     assert result.to_dict() == json.loads(result.to_json())
     text = repr(result)
     assert text.startswith("CheckResult(FAIL") and "\n" not in text and len(text) < 200

@@ -52,8 +52,8 @@ def fig1():
 
 def test_independent_statics_give_spec_axle_loads():
     """SPEC §4: 153.8 kN x4, 152.1 x2, 141.9 x2, 143.3 x12, 140.5 x2, 111.0 x2 (axles 1-24),
-    ensemble 2 as ensemble 1, the last power car as the first, 698.5 t, 386.67 m; the static loads come from the KKT statics of the
-    independent model (pins as constraints), not from the lever rule."""
+    ensemble 2 as ensemble 1, the last power car as the first, 698.5 t, 386.67 m; the static loads
+    come from the KKT statics of the independent model (pins as constraints), not from the lever rule."""
     m = ind.eurostar_model()
     spec = EUROSTAR_AXLE_LOADS_KN_SPEC
     np.testing.assert_allclose(m.loads[:24] / 1e3, spec, atol=0.05)

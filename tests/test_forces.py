@@ -104,7 +104,9 @@ def _fe_newmark_moment(spans, m, EIv, damping, train, speed, x_read, t, elements
     dt = t[1] - t[0]
     Keff = K + 2 / dt * C + 4 / dt**2 * M
     lu = scipy.linalg.lu_factor(Keff)
-    u = np.zeros(beam.free.size); v = np.zeros_like(u); a = np.zeros_like(u)
+    u = np.zeros(beam.free.size)
+    v = np.zeros_like(u)
+    a = np.zeros_like(u)
     j = int(np.argmin(np.abs(beam.nodes - x_read)))
     h = beam.nodes[j] - beam.nodes[j - 1]
     out = []
@@ -186,7 +188,8 @@ def test_check_load_effects_slow_passage_is_static():
     out = check_load_effects(deck, [train], np.array([2.0, 3.0]), "moving-loads", None, 1.2, 0.0)
     for kind in ("midspan", "support"):
         assert 0.0 <= out[kind]["phi_dyn"] < 0.02
-        assert abs(out[kind]["design"]) == pytest.approx(max(abs(out[kind]["lm71_design"]), abs(out[kind]["dynamic_design"])))
+        assert abs(out[kind]["design"]) == pytest.approx(
+            max(abs(out[kind]["lm71_design"]), abs(out[kind]["dynamic_design"])))
     assert out["support"]["static"] < 0.0 < out["midspan"]["static"]
 
 

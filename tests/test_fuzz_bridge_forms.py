@@ -130,5 +130,6 @@ def test_eccentricity_and_second_train(tmp_path, ecc, second):
 
 @pytest.mark.parametrize("form", sorted(BASE))
 def test_the_unmutated_cases_run(tmp_path, form):
-    extra = 'eccentricity = 1.0\n[train.second]\nname = "hslm-a2"\neccentricity = -1.0' if form == "simply-supported" else ""
+    extra = ('eccentricity = 1.0\n[train.second]\nname = "hslm-a2"\neccentricity = -1.0'
+             if form == "simply-supported" else "")
     assert run("run", _write(tmp_path, BASE[form], train_extra=extra), "--quiet", "--max-work", MAX_WORK)[0] == 0

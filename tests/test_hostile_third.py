@@ -208,7 +208,8 @@ def test_thousand_torsion_modes_refused_at_once(write_case):
 # -- absurd decks: every form range-checked --------------------------------------------
 
 
-@pytest.mark.parametrize("ei, field", [("1.0", "bridge.bending_stiffness"), ("[2e10, 1.0, 2e10]", "bridge.bending_stiffness")])
+@pytest.mark.parametrize("ei, field", [("1.0", "bridge.bending_stiffness"),
+                                       ("[2e10, 1.0, 2e10]", "bridge.bending_stiffness")])
 def test_continuous_deck_of_1e_5_hz(write_case, ei, field):
     """EI = 1 N m2: n0 = pi / (2 L^2) sqrt(EI / m) ~ 2e-5 Hz, far below 0.05 Hz."""
     refused(field, "run", continuous(write_case, ei=ei))

@@ -176,7 +176,8 @@ def test_check_speed_step_1e6_refused(write_case):
 
 
 def test_time_step_1e12_refused(write_case):
-    p = case(write_case, **{'model = "moving-loads"': 'model = "sim"', "values = [300.0]": "values = [300.0]\n[analysis]\ntime_step = 1e-12"})
+    p = case(write_case, **{'model = "moving-loads"': 'model = "sim"',
+                            "values = [300.0]": "values = [300.0]\n[analysis]\ntime_step = 1e-12"})
     refused("analysis.time_step", "run", p)
 
 
@@ -215,7 +216,8 @@ def test_unusual_values_noted(write_case):
 
 
 def test_mass_ratio_noted_for_travelling_loads(write_case):
-    p = case(write_case, **{"mass_per_length = 22000.0": "mass_per_length = 1500.0", "frequency = 6.0": "frequency = 3.0"})
+    p = case(write_case, **{"mass_per_length = 22000.0": "mass_per_length = 1500.0",
+                            "frequency = 6.0": "frequency = 3.0"})
     rc, _, err, _ = cli("run", p)
     assert rc == 0 and "train.name = " in err and "inertia" in err
 
@@ -237,7 +239,8 @@ def test_options_that_act_alone_refused(write_case, argv, field):
 
 
 def test_analysis_keys_with_moving_loads_noted(write_case):
-    p = case(write_case, **{"values = [300.0]": 'values = [300.0]\n[analysis]\nkinematics = "exact"\nhertz_constant = 1e11\ntime_step = 1e-3'})
+    p = case(write_case, **{"values = [300.0]": 'values = [300.0]\n[analysis]\nkinematics = "exact"\n'
+                                                'hertz_constant = 1e11\ntime_step = 1e-3'})
     rc, _, err, _ = cli("run", p)
     assert rc == 0
     assert "analysis.kinematics and analysis.hertz_constant have no effect on model moving-loads" in err
@@ -245,7 +248,8 @@ def test_analysis_keys_with_moving_loads_noted(write_case):
 
 
 def test_contact_keys_with_permanent_contact_noted(write_case):
-    p = case(write_case, **{'model = "moving-loads"': 'model = "sim"', "values = [300.0]": "values = [300.0]\n[analysis]\ncontact_filter_hz = 100"})
+    p = case(write_case, **{'model = "moving-loads"': 'model = "sim"',
+                            "values = [300.0]": "values = [300.0]\n[analysis]\ncontact_filter_hz = 100"})
     rc, _, err, _ = cli("run", p)
     assert rc == 0 and "analysis.contact_filter_hz has no effect with permanent contact" in err
 
@@ -265,7 +269,8 @@ def test_profile_without_header_keeps_first_row(tmp_path):
 
 def test_empty_profile_one_line(write_case, tmp_path):
     (tmp_path / "p.csv").write_text("x,r\n")
-    p = case(write_case, **{'model = "moving-loads"': 'model = "sim"', "values = [300.0]": 'values = [300.0]\n[track]\nprofile = "p.csv"'})
+    p = case(write_case, **{'model = "moving-loads"': 'model = "sim"',
+                            "values = [300.0]": 'values = [300.0]\n[track]\nprofile = "p.csv"'})
     line = refused("track.profile", "run", p)
     assert "no samples" in line
 

@@ -257,8 +257,9 @@ def _windowed_exact_maxima(b, train, V, dt=20e-6):
 def test_maxima_within_0_05_percent_of_exact_over_an_envelope_never_low(modes):
     """Sine path and general path: within 0.05 % of the closed form sampled every 20 us around
     each peak, never below it by more than 1e-7 (sine) or 5e-6 (general: the forcing
-    interpolation, bounded at 1e-7 of the forcing and amplified near resonance) (HSLM-A1 and A10, eight speeds 100-420 km/h;
-    the whole envelope, every 1 km/h and 10 modes too, is in benchmarks/bench_moving_loads.py)."""
+    interpolation, bounded at 1e-7 of the forcing and amplified near resonance) (HSLM-A1 and A10,
+    eight speeds 100-420 km/h; the whole envelope, every 1 km/h and 10 modes too, is in
+    benchmarks/bench_moving_loads.py)."""
     b = Bridge(span=25.0, mass_per_length=22000.0, frequency=6.0, damping=0.01, modes=modes)
     g = SineShapes(b)
     v = np.linspace(100.0, 420.0, 8) / 3.6

@@ -62,7 +62,8 @@ def test_many_rows_paginated_in_mm_with_distinct_colours_and_the_reading_point_i
         page.click("#rows-pager button[data-page='next']")
         pager2 = page.inner_text("#rows-pager")
         cells = page.locator("#rows tbody tr").first.locator("td").all_inner_texts()
-        colours = page.evaluate("document.getElementById('plot-acc').data.slice(0, 12).map(t => [t.name, t.line.color])")
+        colours = page.evaluate(
+            "document.getElementById('plot-acc').data.slice(0, 12).map(t => [t.name, t.line.color])")
         page.select_option("#history-train", "ice2")
         page.select_option("#history-speed", "250")
         page.select_option("#history-position", "0.5")
@@ -167,7 +168,8 @@ def test_two_finished_runs_overlaid_with_their_labels(server):
         for i in ids:
             page.check(f"#runs input[data-compare='{i}']")
         page.wait_for_function("document.getElementById('plot-compare-acc').data?.length === 2", timeout=JOB_MS)
-        traces = page.evaluate("document.getElementById('plot-compare-acc').data.map(t => ({name: t.name, x: t.x, y: t.y}))")
+        traces = page.evaluate(
+            "document.getElementById('plot-compare-acc').data.map(t => ({name: t.name, x: t.x, y: t.y}))")
         disp = page.evaluate("document.getElementById('plot-compare-disp').data.map(t => t.y)")
         assert not page.errors
     for i, f, t, dy in zip(ids, (4.0, 6.0), traces, disp):  # oldest run first

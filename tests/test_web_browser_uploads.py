@@ -102,7 +102,8 @@ def test_torsion_upload_keeps_every_key_and_runs_as_the_cli(server, tmp_path):
             "bridge.torsional_stiffness", "bridge.polar_mass_moment", "bridge.torsion_modes",
             "bridge.half_width", "train.eccentricity", "output.positions")}
         assert wait_status(page).startswith("Valid: 2 passages")
-        assert page.inner_text("#upload-note") == "Read torsion.toml: 14 keys on the form."  # stays after the validation
+        # the note stays after the validation
+        assert page.inner_text("#upload-note") == "Read torsion.toml: 14 keys on the form."
         download = page.evaluate("caseToml()")
         lines = page.evaluate("[...document.querySelectorAll('#deck-drawing .line-label')].map(t => t.textContent)")
         modes = page.evaluate("document.getElementById('plot-modes').data.map(t => t.name)")
@@ -127,7 +128,8 @@ def test_two_span_upload_keeps_every_key_and_checks_as_the_cli(server, tmp_path)
             "bridge.spans", "bridge.supports", "output.positions", "check.trains", "check.positions")}
         assert wait_status(page).startswith("Valid: 6 passages")
         assert tomllib.loads(page.evaluate("caseToml()")) == tomllib.loads(TWO_SPAN)
-        supports = page.evaluate("[...document.querySelectorAll('#deck-drawing .support')].map(g => [g.dataset.x, g.getAttribute('class')])")
+        supports = page.evaluate("[...document.querySelectorAll('#deck-drawing .support')]"
+                                 ".map(g => [g.dataset.x, g.getAttribute('class')])")
         run_and_wait(page)
         rows = page.evaluate("state.current.result.results")
         page.fill("#check-step", f"{CHECK_STEP:g}")

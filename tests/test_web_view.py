@@ -83,7 +83,8 @@ def test_continuous_deck_view_puts_supports_at_the_span_ends(server):
     assert status == 200, v
     assert v["type"] == "continuous" and v["length"] == 50.0
     assert v["spans"] == [15.0, 20.0, 15.0]
-    assert [(s["x"], s["kind"]) for s in v["supports"]] == [(0.0, "pinned"), (15.0, "pinned"), (35.0, "pinned"), (50.0, "fixed")]
+    assert [(s["x"], s["kind"]) for s in v["supports"]] == [(0.0, "pinned"), (15.0, "pinned"), (35.0, "pinned"),
+                                                            (50.0, "fixed")]
     i = v["x"].index(15.0)
     assert all(abs(shape[i]) < 1e-9 for shape in v["shapes"])  # every mode is still over a support
     assert v["points"] == [{"position": 0.5, "x": 25.0}]
@@ -94,7 +95,8 @@ def test_continuous_deck_view_puts_supports_at_the_span_ends(server):
     # [check] positions are drawn where they are
     status, w = server.post_case("/api/case/view", THREE_SPAN + "positions = [0.2, 0.6]\n")
     assert status == 200, w
-    assert [(p["position"], p["x"]) for p in w["check_points"]] == [(0.2, pytest.approx(10.0)), (0.6, pytest.approx(30.0))]
+    assert [(p["position"], p["x"]) for p in w["check_points"]] == [(0.2, pytest.approx(10.0)),
+                                                                    (0.6, pytest.approx(30.0))]
     # one simply supported span without [check]: the check reads it at the case's one position
     _, t = server.post_case("/api/case/view", TORSION.replace("positions = [0.25, 0.5]", "position = 0.3"))
     assert t["check_points"] == [{"position": pytest.approx(0.3), "x": pytest.approx(7.5)}]

@@ -746,7 +746,8 @@ def reading_positions(structure, position: float, positions=None, field: str | N
         field = field or "check.positions"
         xs = [float(p) * L for p in positions]
         if not xs or any(not 0.0 < p < 1.0 for p in positions):
-            raise InputError(field, f"the check needs fractions of the bridge length inside (0, 1), got {list(positions)!r}")
+            raise InputError(field, "the check needs fractions of the bridge length inside (0, 1), "
+                                    f"got {list(positions)!r}")
         return xs
     if is_simply_supported(structure) and len(structure_spans(structure)) == 1:
         return [position * L]

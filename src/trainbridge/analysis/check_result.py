@@ -151,7 +151,8 @@ class CheckResult:
         """Per train: arrays ``speed_kmh``, ``max_acceleration``, ``max_displacement``, ``y_stat``."""
         out: dict = {}
         for r in self.rows:
-            e = out.setdefault(r["train"], {"speed_kmh": [], "max_acceleration": [], "max_displacement": [], "y_stat": []})
+            e = out.setdefault(r["train"],
+                               {"speed_kmh": [], "max_acceleration": [], "max_displacement": [], "y_stat": []})
             for k in e:
                 e[k].append(r[k])
         return {t: {k: np.asarray(v) for k, v in e.items()} for t, e in out.items()}

@@ -92,7 +92,8 @@ def estimate(bridge, trains, speeds, model="moving-loads", options=None, *, hist
     n = total.passages
     total = Cost(total.steps, total.work + PASSAGE_WORK * n, total.kept, total.transient, n,
                  total.dofs, total.driver)
-    phrase = f"{n:.3g} passages ({len(trains)} train{'s' if len(trains) != 1 else ''} x {n / max(len(trains), 1):.3g} speeds)"
+    phrase = (f"{n:.3g} passages ({len(trains)} train{'s' if len(trains) != 1 else ''} "
+              f"x {n / max(len(trains), 1):.3g} speeds)")
     total = total.with_driver(n / 1e4, "speeds", phrase)
     if total.driver[1] == "speeds":
         total = Cost(total.steps, total.work, total.kept, total.transient, total.passages, total.dofs,

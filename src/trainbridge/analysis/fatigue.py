@@ -116,7 +116,8 @@ def fatigue_spec_from_table(table) -> FatigueSpec:
         else:
             speed = own_speed(name)
             if speed is None:
-                raise InputError(f"{f}.speed_kmh", f"missing: {name} has no speed of its own (only the fatigue trains do)")
+                raise InputError(f"{f}.speed_kmh",
+                                 f"missing: {name} has no speed of its own (only the fatigue trains do)")
         out.append(Traffic(name, per_day, speed))
     return FatigueSpec(
         traffic=tuple(out),

@@ -78,7 +78,8 @@ def summary(result) -> str:
         f"  L_phi {info.get('l_phi', info['span']):.4g} m ({info.get('l_phi_source', '')}); "
         f"read at x = {', '.join(f'{x:.4g}' for x in info.get('positions', [info['position']]))} m",
         f"  trains: {', '.join(result.trains)}",
-        f"  modes {result.modes}: {result.modes_source or 'frequencies up to ' + format(info['frequency_cutoff'], '.4g') + ' Hz'}",
+        f"  modes {result.modes}: "
+        f"{result.modes_source or 'frequencies up to ' + format(info['frequency_cutoff'], '.4g') + ' Hz'}",
         (
             f"  speeds {info['speed_range_kmh'][0]:.6g}-{info['speed_range_kmh'][1]:.6g} km/h "
             f"(design speed 1.2 x {info['line_speed_kmh']:.6g} km/h), {info['n_passages']} passages"

@@ -24,7 +24,8 @@ TRACKS = ("ballasted", "direct-fastening")
 
 VERIFICATION = {
     "acceleration_limits": (
-        "EN 1990 A2.4.4.2.1(4)P values 3.5 and 5 m/s^2 as transcribed from a secondary source; not checked against the standard"
+        "EN 1990 A2.4.4.2.1(4)P values 3.5 and 5 m/s^2 as transcribed from a secondary source; "
+        "not checked against the standard"
     ),
     "modes_and_speeds": (
         "frequencies up to max(30 Hz, 1.5 n0, n3) and 1.2 x line speed as transcribed from a secondary source; "

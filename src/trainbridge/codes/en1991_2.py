@@ -58,7 +58,8 @@ VERIFICATION = {
         "tool); not checked against the printed standard"
     ),
     "additional_damping_eq_6_13": (
-        "transcribed from a secondary source and marked there 'to verify'; not checked against the standard: implemented as "
+        "transcribed from a secondary source and marked there 'to verify'; not checked against the standard: "
+        "implemented as "
         "written, clipped at 0 (the expression turns negative just below 30 m, "
         "numerator root L = 29.2 m)"
     ),
@@ -72,7 +73,8 @@ VERIFICATION = {
         "against the printed Annex C"
     ),
     "frequency_limits_fig_6_10": (
-        "transcribed from a secondary source and marked there 'to verify'; not checked against the standard (the curves are "
+        "transcribed from a secondary source and marked there 'to verify'; not checked against the standard "
+        "(the curves are "
         "continuous at 20 m to 0.3 %, a consistency check that passes)"
     ),
     "determinant_length_table_6_2": (
@@ -200,7 +202,8 @@ def phi_static(l_phi: float, maintenance: str = "careful") -> float:
 
 
 def phi_prime(speed, l_phi: float, n0: float):
-    """``phi'`` of EN 1991-2 Annex C (Eqs. (C.1)-(C.6) as transcribed from a secondary source) for a real train at ``speed`` [m/s].
+    """``phi'`` of EN 1991-2 Annex C (Eqs. (C.1)-(C.6) as transcribed from a secondary source) for a real
+    train at ``speed`` [m/s].
 
     ``K = v / (2 L_phi n0)``; ``phi' = K / (1 - K + K^4)`` for ``K < 0.76``, else 1.325.
     Accepts scalars or arrays of speed.

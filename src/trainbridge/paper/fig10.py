@@ -4,8 +4,9 @@ n0 in {4.5, 6.125, 7.75, 9.375, 11} Hz (eta = 5.84/n0 = 1.30 ... 0.53), m in
 {8, 11, 14, 17, 20} t/m (mu = 2900/(m L) = 0.021 ... 0.008), zeta = 1 %, one mode.
 Speeds V = f n0 d, d = 18.7 m: f from 0.94 to 1.10 by 0.02, then by 0.004 within
 +/-0.02 of the best; at each bridge the speed of the largest midspan acceleration
-(the resonance peak, paper: "to detect the maximum response of the bridge") is kept, and the minimum F/P of wheel 44 (the last wheel
-of a passenger car) at that speed is plotted against eta, one curve per mass.
+(the resonance peak, paper: "to detect the maximum response of the bridge") is kept, and the
+minimum F/P of wheel 44 (the last wheel of a passenger car) at that speed is plotted against
+eta, one curve per mass.
 """
 
 from __future__ import annotations

@@ -16,9 +16,10 @@ So the end state is affine in the end force:
 coefficients (whose closed form cancels as ``(omega h)^-3``) come from the power series of the
 unit impulse response ``g(t) = sum_n c_n t^n`` (``c_1 = 1``, ``c_{n+2} = -(2 zeta omega (n+1)
 c_{n+1} + omega^2 c_n) / ((n+2)(n+1))``): ``m a0 = sum c_n h^{n+1}/(n+2)``, ``m a1 = sum c_n
-h^{n+1}/((n+1)(n+2))``, ``m b0 = sum c_n h^n n/(n+1)``, ``m b1 = sum c_n h^n/(n+1)``. Exact for any ``omega h`` (no period elongation, no
-numerical damping); the only approximation is the forcing over the step. On top of the ramp, a
-mode also takes an in-step correction ``p(sigma) = sum_{n <= 4} p_n sigma^n`` (``sigma = s / h``)
+h^{n+1}/((n+1)(n+2))``, ``m b0 = sum c_n h^n n/(n+1)``, ``m b1 = sum c_n h^n/(n+1)``. Exact for
+any ``omega h`` (no period elongation, no numerical damping); the only approximation is the
+forcing over the step. On top of the ramp, a mode also takes an in-step correction
+``p(sigma) = sum_{n <= 4} p_n sigma^n`` (``sigma = s / h``)
 that vanishes at both ends (:func:`poly_response`: the part of the modal force ``sum_k F_k
 phi_i(x_k)`` that is not linear over the step, see :mod:`trainbridge.solvers._coupled_kernels`),
 so the end state stays affine in the end force. Checked in ``tests/test_coupled_exact.py``

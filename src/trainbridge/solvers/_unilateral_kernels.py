@@ -234,8 +234,8 @@ def integrate(
     (bridge modes) hold the initial state and are overwritten. The bridge: ``modal_masses``,
     ``omegas`` (pre-warped here), ``zetas`` per mode, ``out_mat`` (n_out, M) the output
     functionals (deflection at output point j: ``out_mat[j] . q``), ``twist_mat`` (n_tw, M) the deck
-    twist rows (n_tw = 0: none), shapes ``sine_span, knots, tphi, tdphi, tddphi`` (a ShapeTable's kernel_args). ``rail[n, k]``
-    is ``r(x_k(t_n))`` (an empty array, shape (0, n_axles), for smooth rails).
+    twist rows (n_tw = 0: none), shapes ``sine_span, knots, tphi, tdphi, tddphi`` (a ShapeTable's
+    kernel_args). ``rail[n, k]`` is ``r(x_k(t_n))`` (an empty array, shape (0, n_axles), for smooth rails).
     Outputs: ``disp[n, j]``, ``acc[n, j]`` at output point j, ``twist[n]`` the largest
     ``|twist|`` over the twist grid (0 without torsion),
     ``delta_hist[n, k]`` contact compressions and ``force_hist[n, k]``

@@ -120,9 +120,10 @@ PHASE_TOLERANCE = 0.1
 """Largest accumulated phase error [rad] of the first mode over the analysis window, estimated as
 for the plain trapezoidal rule, which lags a free oscillation by about ``(omega h)^2 / 12`` rad per
 radian (its period elongation; Hughes, *The Finite Element Method*, 2000, ch. 9):
-``2 pi N (omega_1 h)^2 / 12`` over ``N`` first-mode cycles. The bridge frequencies are pre-warped (see the module docstring), which
-removes that lag for the bare bridge modes; what remains comes from the train's mass on the
-bridge, a fraction of it, so this loose bound only matters for very long analysis windows."""
+``2 pi N (omega_1 h)^2 / 12`` over ``N`` first-mode cycles. The bridge frequencies are pre-warped
+(see the module docstring), which removes that lag for the bare bridge modes; what remains comes
+from the train's mass on the bridge, a fraction of it, so this loose bound only matters for very
+long analysis windows."""
 
 HIGHEST_MODE_PHASE = 1.0
 """With the exact modal step: largest ``omega_M h`` [rad] of the highest bridge mode (about 6 steps
@@ -346,7 +347,8 @@ def _track_arrays(track, times, speed, positions):
 # -- public API ---------------------------------------------------------------------
 
 def simulate(bridge, vehicle, speed: float, options=None):
-    """One passage of ``vehicle`` over ``bridge`` at ``speed`` [m/s]: a :class:`~trainbridge.passage_result.PassageResult`.
+    """One passage of ``vehicle`` over ``bridge`` at ``speed`` [m/s]:
+    a :class:`~trainbridge.passage_result.PassageResult`.
 
     The result holds time [s], displacement [m] and acceleration [m/s^2] at the output point
     (``options.position`` of the span) and ``contact_forces`` [N], shape ``(nt, n_axles)``, of every
@@ -395,7 +397,8 @@ def _simulate(bridge, vehicle, speed, options, exact=None, states=None):
     pack = _pack(vehicle)
     if states is None:
         states = np.zeros((1, 1))
-    K.passage(starts, steps, counts, speed, float(bridge.length), omega, zeta, mb, out_mat, twist_mat, *shape_args, d, P,
+    K.passage(starts, steps, counts, speed, float(bridge.length), omega, zeta, mb, out_mat, twist_mat, *shape_args,
+              d, P,
               *pack, options.kinematics == "exact", exact, has_track, r0, r1, r2, True, True,
               t_out, w_out, a_out, f_out, summary, states)
     result = PassageResult(

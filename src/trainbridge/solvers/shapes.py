@@ -26,8 +26,9 @@ cannot call Python methods, so a structure is handed to them as a :class:`ShapeT
   time integration's own error (about 1e-3 of the maxima at the default step).
 
 Shapes with a kink at an interior support (torsion modes of a continuous deck, zero on the other
-spans) or a jump of curvature (a change of bending stiffness, a fixed support) get a double knot there: the first holds the left-hand values, the second the right-hand
-ones (the kernels' ``searchsorted(side="right")`` never picks the zero-length interval).
+spans) or a jump of curvature (a change of bending stiffness, a fixed support) get a double knot
+there: the first holds the left-hand values, the second the right-hand ones (the kernels'
+``searchsorted(side="right")`` never picks the zero-length interval).
 
 Output functionals: :func:`output_matrix` gives the rows ``c_j`` of the linear functionals
 ``y_j = c_j . q`` that are read at every step (deflection at the output points on the output line;

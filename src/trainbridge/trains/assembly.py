@@ -307,7 +307,8 @@ class Assembly:
         P = fr[nt:] - Kr[nt:, :nt] @ zt
         for k, p in enumerate(P):
             if not p > 0.0:
-                raise InputError("train.loads", f"static load of axle {k + 1} of {self.name!r} is {p:.6g} N; must be positive")
+                raise InputError("train.loads",
+                                 f"static load of axle {k + 1} of {self.name!r} is {p:.6g} N; must be positive")
         mwt = Mr[:nt, nt:]
         if np.any(np.abs(mwt) > 1e-9 * max(1.0, np.abs(Mr).max())):  # pragma: no cover - by construction
             raise InputError("train.cars", "wheelsets must not be coupled by inertia (M_wt = 0)")

@@ -12,6 +12,7 @@ from ..errors import InputError, check_positive
 from ..units import GRAVITY
 from . import eurostar_data as E
 from .axles import AxleTrain
+from .fatigue_trains import NAMES as FATIGUE
 
 HSLM_A = {
     # n: (N coaches, D coach length [m], d bogie axle spacing [m], P axle load [kN])
@@ -136,8 +137,6 @@ def theoretical(n_axles: int = 15, spacing: float = 18.7, load: float = 150e3) -
 
 REAL = ("ice2", "talgo350", "ave-s103", "ave-s100")
 """Names of the real trains of :mod:`trainbridge.trains.real`."""
-
-from .fatigue_trains import NAMES as FATIGUE
 
 BUILTIN = ("eurostar",) + tuple(f"hslm-a{i}" for i in range(1, 11)) + REAL + FATIGUE
 """Names of the built-in trains in case files (and ``"hslm-b"``, which needs the span)."""

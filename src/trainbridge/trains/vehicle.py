@@ -82,7 +82,8 @@ class Vehicle:
             raise InputError("vehicle.mass", "masses must not be negative")
         cg = np.zeros((0, self.n_internal)) if self.carbody_cg is None else np.array(self.carbody_cg, dtype=float)
         if cg.ndim != 2 or cg.shape[1] != self.n_internal or not np.all(np.isfinite(cg)):
-            raise InputError("vehicle.carbody_cg", f"expected finite rows of {self.n_internal} values, got shape {cg.shape}")
+            raise InputError("vehicle.carbody_cg",
+                             f"expected finite rows of {self.n_internal} values, got shape {cg.shape}")
         cg.setflags(write=False)
         object.__setattr__(self, "carbody_cg", cg)
         object.__setattr__(self, "positions", axles.positions)

@@ -53,10 +53,13 @@ from .parameters import (
     PAPER_ZETA,
     PAPER_ZETA_T,
     DimensionlessParameters,
-    _check_axle,
-    _check_steps,
-    _is_integer,
 )
+
+# input checks shared with the study layer (analysis/study/*_case.py reads them from here);
+# private, so re-exported by name rather than through __all__
+from .parameters import _check_axle as _check_axle
+from .parameters import _check_steps as _check_steps
+from .parameters import _is_integer as _is_integer
 from .search import SEARCH_TARGETS, ContactMinimum, contact_minimum, min_contact_force_ratio
 from .similarity import DimensionalSystem, dimensional_system, fundamental_parameters
 from .solver import DimensionlessResult, simulate
