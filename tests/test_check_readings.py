@@ -86,12 +86,16 @@ def test_output_positions_are_all_read_on_a_simple_span(tmp_path):
     assert json.loads(r.to_json())["positions_m"] == pytest.approx([3.75, 7.5])
 
 
-def test_output_and_check_positions_agree_or_are_refused(tmp_path):
+def test_output_and_check_positions_are_both_read(tmp_path):
     same = SIMPLE.format(extra="positions = [0.5]\n[output]\npositions = [0.5]")
     assert check(_case(tmp_path, same), speed_step_kmh=40.0, history=False).info["positions"] == [7.5]
+    # [check] reads midspan only, [output] the quarter point too: the check reads both sets
     other = SIMPLE.format(extra="positions = [0.5]\n[output]\npositions = [0.25, 0.5]")
+    r = check(_case(tmp_path, other), speed_step_kmh=40.0, history=False)
+    assert r.info["positions"] == pytest.approx([3.75, 7.5])
+    outside = SIMPLE.format(extra="positions = [0.5]\n[output]\npositions = [0.25, 1.0]")
     with pytest.raises(InputError) as err:
-        check(_case(tmp_path, other), speed_step_kmh=40.0, history=False)
+        check(_case(tmp_path, outside), speed_step_kmh=40.0, history=False)
     assert err.value.field == "output.positions" and "\n" not in str(err.value)
     edge = SIMPLE.format(extra="[output]\npositions = [0.0, 0.5]")
     with pytest.raises(InputError) as err:

@@ -147,7 +147,7 @@ def test_two_span_upload_keeps_every_key_and_checks_as_the_cli(server, tmp_path)
     cli = cli_json(tmp_path, TWO_SPAN, "check", "--speed-step", CHECK_STEP)
     assert check == cli
     assert {"ice2", "eurostar"} <= set(check["trains"])
-    assert "reading points x = 6.25, 18.75 m" in glance
+    assert "reading points x = 6.25, 12.5, 18.75 m" in glance  # [check] and [output] positions together
     phi = float(f"{cli['phi_dyn']:.4g}")
     assert f"φ'dyn = {phi:g}" in glance
     assert "damping used: 0.02, given in the case" in glance

@@ -716,17 +716,16 @@ def is_simply_supported(structure) -> bool:
 def _check_fractions(positions, options):
     """``(fractions, field)``: the reading points the check was given, as fractions of the
     bridge length, and the key that gave them (``[check] positions`` or ``[output] positions``);
-    ``(None, None)`` when neither was given. Both given and different: InputError (one set of
-    reading points, never one half used)."""
+    ``(None, None)`` when neither was given. Both given: the check reads every point of both
+    (their union, sorted), so that neither set is half used."""
     given = getattr(options, "positions", None)
     if positions is not None and given is not None:
-        a, b = [float(p) for p in positions], [float(p) for p in given]
-        if len(a) != len(b) or not np.allclose(a, b, rtol=0.0, atol=1e-12):
-            raise InputError(
-                "output.positions",
-                f"the check reads [check] positions = {a!r}; [output] positions = {b!r} differs: "
-                "give the reading points once",
-            )
+        for values, field in ((positions, "check.positions"), (given, "output.positions")):
+            if not values or any(not 0.0 < float(p) < 1.0 for p in values):
+                raise InputError(field, "the check needs fractions of the bridge length inside (0, 1), "
+                                        f"got {list(values)!r}")
+        union = sorted({float(p) for p in positions} | {float(p) for p in given})
+        return union, "check.positions"
     if positions is not None:
         return positions, "check.positions"
     if given is not None:

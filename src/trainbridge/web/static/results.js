@@ -35,7 +35,13 @@ const COLUMNS = {
   max_carbody_acceleration: ["max car-body |a| [m/s²]", (v) => fmt(v, 4)],
   max_displacement_position: ["point of max |w| [x/L]", (v) => fmt(v, 4)],
   max_acceleration_position: ["point of max |a| [x/L]", (v) => fmt(v, 4)],
+  max_bending_moment: ["max M [kN m]", (v) => fmt(1e-3 * v, 5)],
+  min_bending_moment: ["min M [kN m]", (v) => fmt(1e-3 * v, 5)],
+  max_shear_force: ["max |V| [kN]", (v) => fmt(1e-3 * v, 5)],
+  position_of_max_acceleration: ["point of max |a| [x/L]", (v) => fmt(v, 4)],
 };
+// row keys that repeat another column under a second name (kept in downloads, not shown twice)
+const SAME_AS = { position_of_max_acceleration: "max_acceleration_position" };
 function column(key) { return COLUMNS[key] || [key, (v) => fmt(v, 6)]; }
 
 function byTrain(rows) {
@@ -119,7 +125,7 @@ function parseCaseTrack(run) {
 function showRows() {
   const rows = state.rows;
   const cols = [];
-  for (const r of rows) for (const k of Object.keys(r)) if (!cols.includes(k)) cols.push(k);
+  for (const r of rows) for (const k of Object.keys(r)) if (!cols.includes(k) && !SAME_AS[k]) cols.push(k);
   const pages = Math.max(1, Math.ceil(rows.length / PAGE_ROWS));
   state.page = Math.min(Math.max(0, state.page), pages - 1);
   const first = state.page * PAGE_ROWS, shown = rows.slice(first, first + PAGE_ROWS);
