@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._common import ACCELERATION_LIMIT, Context, FigureOutput, run_cases, write_csv
+from ..codes.en1990_a2 import BALLASTED_LIMIT as ACCELERATION_LIMIT  # paper §1
+from ._common import Context, FigureOutput, run_cases, write_csv
 
 MODELS = (
     ("moving-loads", "Travelling Loads Model"),
