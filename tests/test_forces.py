@@ -242,11 +242,13 @@ def test_run_rows_of_a_mode_file_deck(tmp_path, capsys, with_moments):
     from trainbridge.cli import main
 
     freqs, masses = _sine_mode_files(tmp_path, 20.0, 12000.0, 2)
+    # with a moment file its load effects are given without asking; without one they are asked
     extra = 'moment_file = "moments.csv"\n' if with_moments else ""
+    ask = "" if with_moments else "[output]\nforces = true\n"
     (tmp_path / "c.toml").write_text(
         '[bridge]\ntype = "modes"\nfile = "modes.csv"\n' + extra
         + f"frequencies = {freqs}\nmodal_masses = {masses}\ndamping = 0.02\n"
-        '[train]\nname = "hslm-a1"\nmodel = "moving-loads"\n[speeds]\nvalues = [200.0]\n')
+        '[train]\nname = "hslm-a1"\nmodel = "moving-loads"\n[speeds]\nvalues = [200.0]\n' + ask)
     assert main(["run", str(tmp_path / "c.toml"), "--json"]) == 0
     out = capsys.readouterr()
     (row,) = json.loads(out.out)["results"]
@@ -312,3 +314,29 @@ def test_run_forces_switch(tmp_path, capsys, output, model, present, note):
     (row,) = json.loads(out.out)["results"]
     assert ("max_bending_moment" in row) == present
     assert out.err.count("no bending moments") == (1 if note else 0)
+
+
+def test_run_rows_carry_load_effects_only_when_asked(tmp_path):
+    """Off by default (their cost is some hundred times a travelling-load passage on a sine
+    deck); `[output] forces = true` adds them, and the deflection rows do not change."""
+    import tomllib
+
+    import trainbridge as tb
+
+    base = """
+[bridge]
+span = 20.0
+mass_per_length = 12000.0
+frequency = 5.0
+damping = 0.01
+[train]
+name = "hslm-a1"
+[speeds]
+values = [250.0]
+"""
+    plain = tb.run_case(tomllib.loads(base)).rows[0]
+    asked = tb.run_case(tomllib.loads(base + "[output]\nforces = true\n")).rows[0]
+    keys = ("max_bending_moment", "min_bending_moment", "max_shear_force")
+    assert not any(k in plain for k in keys) and all(k in asked for k in keys)
+    assert asked["max_acceleration"] == plain["max_acceleration"]
+    assert asked["max_displacement"] == plain["max_displacement"]

@@ -23,6 +23,9 @@ model = "tlm"
 
 [speeds]
 values = [200.0, 250.0]
+
+[output]
+forces = true  # the rows of the contract with the load effects (off by default)
 """
 
 

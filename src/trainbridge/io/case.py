@@ -305,8 +305,11 @@ def parse_case(data: dict, base_dir=None, command: str = "run", path=None) -> Ca
     second = _second_train(tt, base, model, params)
     _check_outputs_for_model(model, params, options, second)
     _check_track_for_model(model, data.get("track"), options, second)
-    if command == "run":  # bending moments and shear forces wherever they exist
-        options = _forces_by_default(bridge, model, options, cf.output, second)
+    if params.get("moment_file") is not None and (cf.output is None or cf.output.forces is None):
+        # a moment file is given to be used: the rows carry its load effects
+        import dataclasses
+
+        options = dataclasses.replace(options, forces=True)
     return Case(
         path=Path(path) if path is not None else None,
         bridge=bridge,
@@ -325,22 +328,6 @@ def parse_case(data: dict, base_dir=None, command: str = "run", path=None) -> Ca
         second=second,
         fatigue=_fatigue(cf.fatigue),
     )
-
-
-def _forces_by_default(bridge, model: str, options, output, second):
-    """``trainbridge run``: ``[output] forces`` on where the load effects exist (a beam deck,
-    a model with time histories, one train), unless the case gives it."""
-    import dataclasses
-
-    from ..solvers.forces import unavailable_reason
-
-    if output is not None and output.forces is not None:
-        return options
-    if bridge is None or second is not None or not get_model(model).histories:
-        return options
-    if unavailable_reason(bridge) is not None:
-        return options
-    return dataclasses.replace(options, forces=True)
 
 
 def _tables_for(cf: CaseFile, command: str) -> None:

@@ -190,8 +190,9 @@ class Output(Table):
                        "length", ge=0.0, le=1.0) | None = None
     eccentricity: number("line where displacement and acceleration are read (default the "
                          "train's)", "m") | None = None
-    forces: flag("bending moments and shear forces at the reading point in the rows (default: "
-                 "on in `trainbridge run` wherever they exist, off in `trainbridge check`)") | None = None
+    forces: flag("bending moments and shear forces at the reading point in the rows (default "
+                 "off: they cost about 30 ms a passage, some hundred times a travelling-load "
+                 "passage of a simply supported span)") | None = None
 
     @model_validator(mode="before")
     @classmethod
