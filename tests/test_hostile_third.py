@@ -8,25 +8,8 @@ issue and docs/limits.md, not off the code.
 
 from __future__ import annotations
 
-import io
-import time
-from contextlib import redirect_stderr, redirect_stdout
-
 import pytest
-
-from trainbridge.cli import main
-
-
-def cli(*argv):
-    """``trainbridge ARGV`` in-process: (status, stdout, stderr, seconds)."""
-    out, err = io.StringIO(), io.StringIO()
-    t0 = time.perf_counter()
-    with redirect_stdout(out), redirect_stderr(err):
-        try:
-            rc = main([str(a) for a in argv])
-        except SystemExit as exc:  # argparse
-            rc = exc.code
-    return rc, out.getvalue(), err.getvalue(), time.perf_counter() - t0
+from _cli import cli_in_process as cli
 
 
 def refused(field, *argv):

@@ -9,19 +9,16 @@
 
 from __future__ import annotations
 
-import io
 import os
-import time
-from contextlib import redirect_stderr, redirect_stdout
 
 import numpy as np
 import pytest
+from _cli import cli_in_process as cli
 
 from trainbridge import Bridge
 from trainbridge.analysis.cost import MAX_WORK, estimate, require
 from trainbridge.analysis.passage import passage
 from trainbridge.analysis.sweep import sweep
-from trainbridge.cli import main
 from trainbridge.errors import InputError
 from trainbridge.options import AnalysisOptions
 from trainbridge.trains.resolve import resolve_train
@@ -50,18 +47,6 @@ line_speed_kmh = 300
 deck = "prestressed-concrete"
 track = "ballasted"
 """
-
-
-def cli(*argv):
-    """``trainbridge ARGV`` in-process: (status, stdout, stderr, seconds)."""
-    out, err = io.StringIO(), io.StringIO()
-    t0 = time.perf_counter()
-    with redirect_stdout(out), redirect_stderr(err):
-        try:
-            rc = main([str(a) for a in argv])
-        except SystemExit as exc:  # argparse
-            rc = exc.code
-    return rc, out.getvalue(), err.getvalue(), time.perf_counter() - t0
 
 
 def refused(field, *argv, seconds=2.0):
