@@ -39,6 +39,16 @@ damping = 0.01
 modes = 1
 """
 
+EUROSTAR_SIM = """
+[train]
+name = "eurostar"
+model = "sim"
+[speeds]
+start = 200.0
+stop = 420.0
+step = 10.0
+"""
+
 CASES = {
     "envelope": README_DECK + """
 [train]
@@ -68,24 +78,8 @@ line_speed_kmh = 350.0
 deck = "prestressed-concrete"
 track = "ballasted"
 """,
-    "sim": FIG1_DECK + """
-[train]
-name = "eurostar"
-model = "sim"
-[speeds]
-start = 200.0
-stop = 420.0
-step = 10.0
-""",
-    "sim_3modes": README_DECK + """
-[train]
-name = "eurostar"
-model = "sim"
-[speeds]
-start = 200.0
-stop = 420.0
-step = 10.0
-""",
+    "sim": FIG1_DECK + EUROSTAR_SIM,
+    "sim_3modes": README_DECK + EUROSTAR_SIM,
     "dim_unilateral": FIG1_DECK + """
 [train]
 name = "eurostar"
