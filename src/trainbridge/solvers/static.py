@@ -49,35 +49,46 @@ def static_max_deflection(structure, train, x_out: float, resolution: float | No
     return best
 
 
+LM71_LINE_STEP = 0.02
+"""Largest step [m] of the influence line on which the 80 kN/m of LM71 is integrated."""
+
+
 def lm71_max_deflection(structure, x_out: float, alpha: float = 1.0, resolution: float = 0.05) -> float:
     """Largest static deflection [m] at ``x_out`` [m] under Load Model 71 (EN 1991-2 6.3.2, Fig. 6.1).
 
     Four 250 kN point loads 1.6 m apart and 80 kN/m on both sides of the 6.4 m central
     zone, times the classification factor ``alpha``; the load group is moved along the
-    structure every ``resolution`` [m] and the distributed load integrated on the influence
-    line sampled at 801 points (trapezoidal rule). The distributed load covers the parts of
-    the structure outside the central zone where the influence line is positive (EN 1991-2
+    structure every ``resolution`` [m]. The distributed load covers the parts of the
+    structure outside the central zone where the influence line is positive (EN 1991-2
     6.3.2(3): applied where it is unfavourable; for a simply supported span, the whole
-    length outside the central zone). The point loads are kept as one group.
+    length outside the central zone); it is integrated exactly up to the edges of the central
+    zone on the influence line interpolated linearly between samples at most
+    :data:`LM71_LINE_STEP` apart (at least 801; about 1e-6 of the distributed load's share
+    from the interpolation: 2e-7 measured against adaptive quadrature on an eight-span deck).
+    The point loads are kept as one group.
     """
     L = structure.length
-    xs = np.linspace(0.0, L, 801)
-    wi = structure.influence_deflection(x_out, xs)
-    wi_pos = np.maximum(wi, 0.0)  # the distributed load only where it deflects x_out downward
+    xs = np.linspace(0.0, L, max(801, int(np.ceil(L / LM71_LINE_STEP)) + 1))
+    wi_pos = np.maximum(structure.influence_deflection(x_out, xs), 0.0)  # unfavourable parts only
     offsets = np.array(LM71_POINT_OFFSETS)
     a = LM71_CENTRAL_HALF_WIDTH
     centres = np.arange(-a, L + a + resolution, resolution)
-    # every placement at once: the point loads on the influence line, and the trapezoidal rule
-    # of the distributed load outside the central zone of each placement
     points = structure.influence_deflection(x_out, centres[:, None] + offsets[None, :]).sum(axis=1)
+    outside = _integral_to(xs, wi_pos, L) - (_integral_to(xs, wi_pos, centres + a)
+                                             - _integral_to(xs, wi_pos, centres - a))
+    return alpha * float(np.max(LM71_POINT_LOAD * points + LM71_DISTRIBUTED * outside))
+
+
+def _integral_to(xs, f, x) -> np.ndarray:
+    """``int_{xs[0]}^{x} f`` of ``f`` [values at the sorted ``xs``] interpolated linearly, exact for
+    that interpolant; ``x`` is clipped to ``[xs[0], xs[-1]]``."""
     dx = np.diff(xs)
-    best = 0.0
-    for block in np.array_split(np.arange(centres.size), max(1, centres.size // 512)):
-        c = centres[block, None]
-        f = np.where((xs < c - a) | (xs > c + a), wi_pos, 0.0)
-        dist = (0.5 * (f[:, 1:] + f[:, :-1]) * dx).sum(axis=1)
-        best = max(best, float(np.max(LM71_POINT_LOAD * points[block] + LM71_DISTRIBUTED * dist)))
-    return alpha * best
+    cum = np.concatenate([[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * dx)])
+    x = np.clip(np.asarray(x, float), xs[0], xs[-1])
+    k = np.clip(np.searchsorted(xs, x, side="right") - 1, 0, xs.size - 2)
+    h = x - xs[k]
+    fx = f[k] + (f[k + 1] - f[k]) * h / dx[k]
+    return cum[k] + 0.5 * (f[k] + fx) * h
 
 
 # -- deck twist under static torques (uniform torsion, fork supports) ----------------------------

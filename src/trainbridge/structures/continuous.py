@@ -48,6 +48,7 @@ solution inside the loaded span, not a modal sum.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import numbers
 from dataclasses import dataclass, field
@@ -230,30 +231,40 @@ class ContinuousBeam(StructureBase):
         ``x_read`` and ``x_load`` [m] broadcast; the result has their broadcast
         shape and is zero when either point is off the bridge. Slope-deflection
         equations for the support rotations, plus the clamped-clamped solution
-        in the loaded span (exact Euler-Bernoulli statics).
+        in the loaded span (exact Euler-Bernoulli statics). The beam is solved
+        once per distinct load point; by Maxwell's reciprocal theorem
+        (``w(a)`` under a load at ``b`` equals ``w(b)`` under the same load at
+        ``a``) the loads are put at whichever argument has fewer values, so an
+        influence line read at one point costs one solution however many load
+        positions it is asked at.
         """
-        xr, xl = np.broadcast_arrays(np.asarray(x_read, float), np.asarray(x_load, float))
-        shape = xr.shape
-        xr, xl = xr.ravel(), xl.ravel()
+        xr0, xl0 = np.asarray(x_read, float), np.asarray(x_load, float)
+        if xr0.size < xl0.size:
+            xr0, xl0 = xl0, xr0
+        shape = np.broadcast_shapes(xr0.shape, xl0.shape)
+        ul, inv = np.unique(xl0.ravel(), return_inverse=True)
+        il = np.broadcast_to(inv.reshape(xl0.shape), shape).ravel()
+        xr = np.broadcast_to(xr0, shape).ravel()
         jr, sr, in_r = self._locate(xr)
-        jl, sl, in_l = self._locate(xl)
+        ju, su, in_u = self._locate(ul)
         L, EI = self._L, self._EI
-        u = np.zeros((2 * (len(L) + 1), xr.size))  # nodal (w, dw/dx) of the beam under each load
-        free = _free_dofs(self.supports)
-        cols = np.arange(xr.size)
+        u = np.zeros((2 * (len(L) + 1), ul.size))  # nodal (w, dw/dx) of the beam under each distinct load
+        free, K_free = self._free_stiffness
         if free.size:
-            K = _static_stiffness(L, EI, self.supports)
-            F = np.zeros((u.shape[0], xr.size))
-            N = _hermite(sl / L[jl], L[jl])  # consistent nodal forces of a unit load
+            F = np.zeros((u.shape[0], ul.size))
+            N = _hermite(su / L[ju], L[ju])  # consistent nodal forces of a unit load
+            cols = np.arange(ul.size)
             for r in range(4):
-                F[2 * jl + r, cols] = N[r]
-            F[:, ~in_l] = 0.0
-            u[free] = np.linalg.solve(K[np.ix_(free, free)], F[free])
+                F[2 * ju + r, cols] = N[r]
+            F[:, ~in_u] = 0.0
+            u[free] = np.linalg.solve(K_free, F[free])
         Lr = L[jr]
         N = _hermite(sr / Lr, Lr)
-        w = sum(N[r] * u[2 * jr + r, cols] for r in range(4))
+        w = sum(N[r] * u[2 * jr + r, il] for r in range(4))
+        jl, in_l = ju[il], in_u[il]
         same = in_l & (jr == jl)
-        a, b, s = sl, Lr - sl, sr
+        a = su[il]
+        b, s = Lr - a, sr
         left = s <= a
         g_left = b**2 * s**2 * (3 * a * Lr - (3 * a + b) * s)
         e = Lr - s
@@ -267,6 +278,13 @@ class ContinuousBeam(StructureBase):
         return dataclasses.replace(self, **changes)
 
     # -- internals -------------------------------------------------------------
+    @functools.cached_property
+    def _free_stiffness(self):
+        """The free nodal DOFs and the static stiffness on them (built once per beam)."""
+        free = _free_dofs(self.supports)
+        K = _static_stiffness(self._L, self._EI, self.supports)
+        return free, K[np.ix_(free, free)]
+
     def _locate(self, x: np.ndarray):
         """Span index, local coordinate and on-bridge mask of positions ``x``."""
         nodes = self.support_positions
