@@ -362,3 +362,25 @@ def test_runs_are_kept_in_the_data_folder(server):
         assert again.json("GET", f"/api/jobs/{job['id']}")[0] == 404
     finally:
         again.stop()
+
+
+def test_validate_of_a_check_counts_the_checks_own_passages(server, tmp_path):
+    """A check case validated for the check reports the trains, speeds and reading points the check
+    runs (the ten HSLM-A trains and the real ones, 40 m/s to 1.2 x the line speed every step), not
+    the [train]/[speeds] of a run."""
+    from trainbridge.codes.en1991_2 import check_speeds
+
+    text = CHECK + 'trains = ["ice2"]\npositions = [0.25, 0.5]\n'
+    case = tmp_path / "check.toml"
+    case.write_text(text)
+    code, out, err = cli("check", case, "--json", "--speed-step", "5")
+    assert code == 0, err
+    trains = json.loads(out)["trains"]
+    status, body = server.post_case("/api/validate?kind=check&speed_step_kmh=5", text)
+    assert status == 200, body
+    n_speeds = check_speeds(160.0 / 3.6, 5.0).size
+    assert sorted(body["trains"]) == sorted(trains) and len(trains) == 11
+    assert len(body["speeds_kmh"]) == n_speeds and body["passages"] == 11 * n_speeds
+    assert "2 reading points" in body["title"] and f"{11 * n_speeds} passages" in body["title"]
+    status, body = server.post_case("/api/validate?kind=check&speed_step_kmh=-1", text)
+    assert status == 400 and body["field"] == "speed_step_kmh"

@@ -227,37 +227,46 @@ def train_library() -> list[dict]:
     return library()
 
 
-def describe(case, command: str = "run") -> dict:
+def describe(case, command: str = "run", speed_step_kmh: float = 1.0) -> dict:
     """What a validated case will compute: model, trains, speeds [km/h], passages, a title.
 
-    ``command="check"``: the title says what the Eurocode check of the case takes
-    (line speed, deck, track, damping, real trains, reading points); the check
-    chooses its own trains and speeds.
+    ``command="check"``: what the Eurocode check of the case runs (its own trains, its speeds
+    every ``speed_step_kmh`` and its reading points, as planned by the check itself) and what it
+    takes (line speed, deck, track, damping, real trains, reading points).
     """
     from ..analysis.sweep import case_notes
     from ..structures.factory import make_bridge
 
     kmh = [] if case.speeds_kmh is None else [float(v) for v in case.speeds_kmh]
     names = list(case.train_names)
+    passages = len(names) * len(kmh)
     trains = ", ".join(names[:3]) + (f" and {len(names) - 3} more" if len(names) > 3 else "")
     length = float(make_bridge(case.bridge_params, damping=0.0).length)
-    if command == "check":
+    if command == "check":  # the check's own trains, speeds and reading points, as it will run
+        from ..analysis.check import plan_check
+
+        job = plan_check(case, speed_step_kmh=speed_step_kmh)
+        names = list(job.names) + list(job.real_names)
+        kmh = [float(v) * 3.6 for v in job.speeds]
+        passages = len(names) * int(job.n_speeds)
         parts = [f"L = {length:g} m"] + _check_parts(case)
+        parts.append(f"{len(names)} trains, {min(kmh):g}-{max(kmh):g} km/h, {passages} passages")
+        if len(job.xs) > 1:
+            parts.append(f"{len(job.xs)} reading points")
     else:
         parts = [f"L = {length:g} m", case.model, trains or "no train"]
         if case.second is not None:
             parts.append(f"second train {case.second.train.name}")
         if kmh:
             parts.append(f"{min(kmh):g} km/h" if len(kmh) == 1 else f"{min(kmh):g}-{max(kmh):g} km/h")
-    points = reading_points(case)
-    if len(points) > 1:
-        parts.append(f"{len(points)} reading points")
+        if len(reading_points(case)) > 1:
+            parts.append(f"{len(reading_points(case))} reading points")
     return {
         "model": case.model,
         "notes": case_notes(case),
         "trains": names,
         "speeds_kmh": kmh,
-        "passages": len(names) * len(kmh),
+        "passages": passages,
         "title": ", ".join(parts),
         "history": case.model in history_models() and case.second is None,
         "contact_forces": case.model in contact_models(),

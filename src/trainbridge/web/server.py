@@ -223,8 +223,10 @@ async def validate(request: Request):
     command = _kind(request)
     upload_id = request.query_params.get("uploads")
 
+    step = _speed_step(request.query_params.get("speed_step_kmh", "1"))
+
     def work():
-        return engine.describe(_load(request, text, upload_id, command), command)
+        return engine.describe(_load(request, text, upload_id, command), command, step)
 
     return JSONResponse({"ok": True, **await _while_connected(request, work)})
 

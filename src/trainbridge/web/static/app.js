@@ -102,7 +102,7 @@ async function validate() {
     const body = e.body || { error: e.message };
     if (CHECK_ONLY.has(body.field) && /missing/.test(body.error || "")) {
       try {
-        const d = await api("POST", "/api/validate" + q({ uploads: state.uploadId, kind: "check" }), toml);
+        const d = await api("POST", "/api/validate" + q({ uploads: state.uploadId, kind: "check", speed_step_kmh: $("check-step").value.trim() || "1" }), toml);
         clearErrors();
         $("case-status").textContent = `Valid for the Eurocode check: ${d.title}. A run needs ${body.field} (${body.error.replace(/^.*?: error: /, "")})`;
         $("case-status").dataset.kind = "check";
