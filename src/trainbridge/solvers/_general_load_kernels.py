@@ -447,14 +447,32 @@ def _poly_flush(S, n, w, z, wd, R, mx, arg):
 
 
 @njit(cache=True, _nrt=False)
-def _rows_obs(R, A, ob):
-    """``ob[r, k] = R[r] . A[:, k]`` for the 5 modal derivatives ``A`` (M, 5)."""
+def _rows_obs(R, A, ob, n_out):
+    """``ob[r, k] = R[r] . A[:, k]`` for the modal derivatives ``A`` (M, 5) that the maxima read:
+    ``k`` = 0 to 3 for the output rows (deflection, acceleration and their slopes), 0 and 1 for
+    the twist rows (the rest of ``ob`` left as it is)."""
+    M = A.shape[0]
     for r in range(R.shape[0]):
-        for k in range(5):
-            acc = 0.0
-            for i in range(A.shape[0]):
-                acc += R[r, i] * A[i, k]
-            ob[r, k] = acc
+        a0 = 0.0
+        a1 = 0.0
+        a2 = 0.0
+        a3 = 0.0
+        if r < n_out:
+            for i in range(M):
+                c = R[r, i]
+                a0 += c * A[i, 0]
+                a1 += c * A[i, 1]
+                a2 += c * A[i, 2]
+                a3 += c * A[i, 3]
+            ob[r, 2] = a2
+            ob[r, 3] = a3
+        else:
+            for i in range(M):
+                c = R[r, i]
+                a0 += c * A[i, 0]
+                a1 += c * A[i, 1]
+        ob[r, 0] = a0
+        ob[r, 1] = a1
 
 
 @njit(cache=True, _nrt=False)
@@ -474,7 +492,7 @@ def _derivatives(q, qd, f, fd, fdd, w, z, A, i):
 
 @njit(cache=True, _nrt=False)
 def _advance(at_event, tc, t1, how, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, w, z,
-             wd, Eu, R, q, qd, F0, F1, cf, pp, A0, A1, pv, ob):
+             wd, Eu, R, n_out, q, qd, F0, F1, cf, pp, A0, A1, pv, ob):
     """One interval ``[tc, t1]`` of the exact recurrence: forcing at its ends, its quintic and
     particular solution (``cf``, ``pp``), modal derivatives at the start (``A0``, right-hand
     limits) and the end (``A1``, left-hand limits) and the rows there (``pv``, ``ob``). ``how``
@@ -486,8 +504,8 @@ def _advance(at_event, tc, t1, how, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_d
         _derivatives(q[i], qd[i], F0[0, i], F0[1, i], F0[2, i], w, z, A0, i)
         qq, qv, _, _, _ = _poly_state(q, qd, w, z, wd, cf, pp, h, Eu, how, i)
         _derivatives(qq, qv, F1[0, i], F1[1, i], F1[2, i], w, z, A1, i)
-    _rows_obs(R, A0, pv)
-    _rows_obs(R, A1, ob)
+    _rows_obs(R, A0, pv, n_out)
+    _rows_obs(R, A1, ob, n_out)
 
 
 @njit(cache=True, _nrt=False)
@@ -585,7 +603,7 @@ def _grid_pass(speed, w, z, wd, R, n_out, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df
             h = t1 - tc
             how = 1 if abs(h - dt) <= 1e-9 * dt else 2
             _advance(at_event, tc, t1, how, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf,
-                     w, z, wd, Eu, R, q, qd, F0, F1, cf, pp, A0, A1, pv, ob)
+                     w, z, wd, Eu, R, n_out, q, qd, F0, F1, cf, pp, A0, A1, pv, ob)
             nst = _candidates(h, pv, ob, n_out, R, mx, hm, arg, S, nst, q, qd, cf, pp, 0.0, h,
                               w, z, wd)
             for i in range(M):
@@ -790,7 +808,7 @@ def _refine(t0, t1, q0, qd0, h_f, h_s, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, t
         _poly_coefficients(hpc, F0, F1, w, z, cf, pp, 0)
         for i in range(M):
             _derivatives(q0[i], qd0[i], F0[0, i], F0[1, i], F0[2, i], w, z, A0, i)
-        _rows_obs(R, A0, pv)
+        _rows_obs(R, A0, pv, n_out)
         ns = max(1, int(math.ceil(hpc / h_f - 1e-9)))
         fill_transitions(w, z, wd, hpc / ns, E1)
         for i in range(M):
@@ -803,7 +821,7 @@ def _refine(t0, t1, q0, qd0, h_f, h_s, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, t
                 qq, qv, f, fd, fdd = _poly_state(q0, qd0, w, z, wd, cf, pp, tau, Ek, 1, i)
                 _derivatives(qq, qv, f, fd, fdd, w, z, A1, i)
                 compose_transitions(E1, Ek, i)
-            _rows_obs(R, A1, ob)
+            _rows_obs(R, A1, ob, n_out)
             nst = _candidates(tau - tprev, pv, ob, n_out, R, mx, hm, arg, S, nst, q0, qd0, cf, pp,
                               tprev, hpc, w, z, wd)
             for r in range(R.shape[0]):
@@ -845,7 +863,7 @@ def _coarse_pass(speed, w, z, wd, R, n_out, low, i0, h_hi, ns_reg, tr_x, tr_dx, 
             h = t1 - tc
             how = 1 if abs(h - dt) <= 1e-9 * dt else 2
             _advance(at_event, tc, t1, how, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf,
-                     w, z, wd, Eu, R, q, qd, F0, F1, cf, pp, A0, A1, pv, ob)
+                     w, z, wd, Eu, R, n_out, q, qd, F0, F1, cf, pp, A0, A1, pv, ob)
             if h <= h_f * (1.0 + 1e-9):
                 nst = _candidates(h, pv, ob, n_out, R, mx, hm, arg, S, nst, q, qd, cf, pp, 0.0, h,
                                   w, z, wd)
@@ -856,7 +874,7 @@ def _coarse_pass(speed, w, z, wd, R, n_out, low, i0, h_hi, ns_reg, tr_x, tr_dx, 
                     how_s = 1 if how == 1 and ns == ns_reg else 2
                     _high_modes(tc, h, ns, how_s, Es, i0, speed, tr_x, tr_dx, tr_n, tr_off, tr_f,
                                 tr_df, tr_ddf, w, z, wd, q, qd, F0, F1, Fa, Fb, cfs, pps, amp, A1)
-                    _rows_obs(R, A1, ob)
+                    _rows_obs(R, A1, ob, n_out)
                     i_hi = i0
                 _take_samples(pv, ob, n_out, mx, hm, arg)
                 _interval_bound(h, q, qd, pp, A0, A1, R, n_out, low, w, z, wd, amp, bnd, i_hi)
