@@ -22,6 +22,12 @@ but LM71 placed one at a time (651 s); one sweep per point (24 sweeps, as before
 217 s: about 19 s the static crawls of the 13 trains at the 24 points, 5 s LM71, the rest the
 passages, each reading 24 deflection and acceleration rows and 24 ratio rows (about 3.3x the
 cost of one row on the general path).
+
+Re-measured (2026-12-24, load 5.5-5.8 on 2 cores, step 1 km/h) after the static influence line read
+by reciprocity (one beam solution per reading point), LM71's distributed load integrated at once,
+and the rows of the general kernel reading only the derivatives their maxima use: one envelope
+2170 passages in 14.8 s (6.8 ms a passage); the whole check 2821 passages at 24 points in 42.5 s
+(15.1 ms a passage): ratio 2.87.
 """
 
 from __future__ import annotations
