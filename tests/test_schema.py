@@ -138,3 +138,14 @@ def test_key_reference_in_docs_is_in_sync():
     for key in ("`span`", "`supports`", "`moment_file`", "[fatigue.traffic[i]]", "`per_day`",
                 "`line_speed_kmh`", "[train.second]"):
         assert key in text
+
+
+def test_a_key_of_another_bridge_type_without_type_names_that_type():
+    """``spans`` without ``type`` reads as a simply supported span: the message says which type takes
+    the key; with a ``type`` given it lists that type's keys only."""
+    deck = {"spans": [24.0, 24.0], "mass_per_length": 1.5e4, "bending_stiffness": 3.2e10, "damping": 0.01}
+    reason = refused({"bridge": deck, "train": TRAIN, "speeds": SPEEDS}, "bridge.spans")
+    assert 'type = "continuous"' in reason and "'simply-supported'" in reason
+    reason = refused({"bridge": {**BRIDGE, "type": "simply-supported", "spans": [24.0]}, "train": TRAIN,
+                      "speeds": SPEEDS}, "bridge.spans")
+    assert "continuous" not in reason and "type 'simply-supported' takes span" in reason

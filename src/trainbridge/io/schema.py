@@ -385,7 +385,7 @@ def validate_case(data, command: str = "run") -> CaseFile:
 def _hint(kind: str, loc: list, data: dict) -> str:
     """What a message on an unknown or a missing key adds."""
     if loc[0] == "bridge":
-        return bridge_hint(kind, data.get("bridge"))
+        return bridge_hint(kind, data.get("bridge"), loc[-1])
     if kind == "missing" and loc[0] == "fatigue" and len(loc) == 2:
         return f": {FATIGUE_MISSING[loc[1]]}"
     return ""

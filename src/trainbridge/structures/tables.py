@@ -291,13 +291,18 @@ class _BridgeChoices:
                 "oneOf": [t.table.model_json_schema() for t in BRIDGE_TYPES.values()]}
 
 
-def bridge_hint(kind: str, table) -> str:
-    """What an unknown or a missing ``[bridge]`` key message adds: the keys of the type."""
+def bridge_hint(kind: str, table, key=None) -> str:
+    """What an unknown or a missing ``[bridge]`` key message adds: the keys of the type, and,
+    for a key of other types given without ``type``, the types that take it."""
     if not isinstance(table, dict):
         return ""
     name = bridge_type(table)
     if kind == "extra_forbidden":
         allowed = [k for k in BRIDGE_TYPES[name].table.model_fields if k != "type"]
+        others = [t for t, e in BRIDGE_TYPES.items() if t != name and key in e.table.model_fields]
+        if others and "type" not in table:
+            return (f" (a key of type = {' or '.join(repr(t).replace(chr(39), chr(34)) for t in others)}; "
+                    f"without type the bridge is {name!r}, which takes {', '.join(allowed)})")
         return f" (type {name!r} takes {', '.join(allowed)})"
     if kind == "missing" and "type" in table:
         return f" (type {name!r})"
@@ -313,7 +318,7 @@ def validate_bridge(table):
         return entry.table.model_validate(table)
     except ValidationError as exc:
         raise input_error(exc, prefix=("bridge",),
-                          hint=lambda kind, loc: bridge_hint(kind, table)) from None
+                          hint=lambda kind, loc: bridge_hint(kind, table, loc[-1])) from None
 
 
 BridgeTable = Annotated[Any, BeforeValidator(validate_bridge), _BridgeChoices]
