@@ -247,7 +247,7 @@ def describe(case, command: str = "run", speed_step_kmh: float = 1.0) -> dict:
 
         job = plan_check(case, speed_step_kmh=speed_step_kmh)
         names = list(job.names) + list(job.real_names)
-        kmh = [float(v) * 3.6 for v in job.speeds]
+        kmh = [round(float(v) * 3.6, 9) for v in job.speeds]
         passages = len(names) * int(job.n_speeds)
         parts = [f"L = {length:g} m"] + _check_parts(case)
         parts.append(f"{len(names)} trains, {min(kmh):g}-{max(kmh):g} km/h, {passages} passages")
