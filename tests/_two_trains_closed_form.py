@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from trainbridge.solvers.moving_loads import modal_history
-from trainbridge.solvers.two_trains import TwoTrackHistory, _runs
+from trainbridge.solvers.two_trains import _runs
 
 
 @dataclass(frozen=True)
@@ -60,16 +60,36 @@ def closed_form_history(structure, first, second, speed, times):
     return sum(p[0] for p in parts), sum(p[1] for p in parts), parts
 
 
-
-
-def closed_form_maxima_history(structure, first, second, speed, samples_per_period):
-    """The closed-form history on the window of both trains (first entry to ``2 / n0`` after
-    the last axle has left), ``samples_per_period`` per period of the fastest component."""
+def _window(structure, first, second, speed):
+    """The window of both trains (first entry to ``2 / n0`` after the last axle has left) [s] and
+    the fastest component [Hz]: the highest natural frequency or driving frequency ``n V / 2 L``."""
     runs = _runs(structure, first, second, speed)
     L = float(structure.length)
     t_end = max(r.entry + (float(np.max(r.train.positions)) + L) / r.speed for r in runs)
     t_end += 2.0 / float(structure.first_frequency)
     f_hi = max(max(float(np.max(r.line.frequencies)), int(r.line.modes) * r.speed / (2.0 * L)) for r in runs)
-    times = np.linspace(0.0, t_end, math.ceil(t_end * f_hi * samples_per_period) + 1)
-    q, qdd, parts = closed_form_history(structure, first, second, speed, times)
-    return TwoTrackHistory(times, q, qdd, tuple(parts), structure)
+    return t_end, f_hi
+
+
+def closed_form_maxima(structure, first, second, speed, rows, twist=None,
+                       levels=((32, 0.03), (640, 1e-4), (20000, 0.0))):
+    """Reference maxima ``[(max |rows q|, row), (max |rows q''|, row), (max |twist q|, row)]``
+    [m, m/s^2, m] by the closed form, sampled in levels ``(samples per period of the fastest
+    component, nearness)``: the whole window at the first level, then at each next level the two
+    steps around every sample within its nearness of the largest so far (32 per period is at most
+    (pi/32)^2/2 = 4.8e-3 of a component low, 640 1.2e-5; the last level, 20 000, 1.2e-8)."""
+    t_end, f_hi = _window(structure, first, second, speed)
+    outputs = [(rows, 0), (rows, 1)] + ([(twist, 0)] if twist is not None else [])
+    top = [np.zeros(np.asarray(r, float).shape[0]) for r, _ in outputs]
+    t = np.linspace(0.0, t_end, math.ceil(t_end * f_hi * levels[0][0]) + 1)
+    for level, (spp, near) in enumerate(levels):
+        q, qdd, _ = closed_form_history(structure, first, second, speed, t)
+        ys = [np.abs((q, qdd)[k] @ np.asarray(r, float).T) for r, k in outputs]
+        top = [np.maximum(m, y.max(axis=0)) for m, y in zip(top, ys)]
+        if level + 1 == len(levels):
+            break
+        h = 1.0 / (f_hi * spp)
+        n = 2 * levels[level + 1][0] // spp + 1
+        j = np.unique(np.concatenate([np.nonzero(y >= (1.0 - near) * m.max())[0] for y, m in zip(ys, top)]))
+        t = np.unique(np.concatenate([np.linspace(max(t[k] - h, 0.0), min(t[k] + h, t_end), n) for k in j]))
+    return [(float(m.max()), int(np.argmax(m))) for m in top]

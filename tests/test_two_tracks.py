@@ -232,23 +232,24 @@ def test_which_train_is_first_does_not_matter():
     assert np.abs(h1.q - h2.q).max() <= 1e-9 * np.abs(h1.q).max()
 
 
-def test_sampling_converges_as_the_step_halves():
-    """Maxima at N samples per period against a finer grid (200): within the bound 1 - cos(pi/N) of
-    one harmonic component (the sampled maxima never exceed the finer ones by more than rounding)."""
+def test_maxima_do_not_depend_on_the_grid():
+    """The peaks are located between the samples on the exact solution: 10, 20 and 100 samples per
+    period give the same maxima (to 1e-10), where the largest samples alone are 1e-4 or more low
+    at 10 for the acceleration."""
     d = deck(modes=3, tmodes=2)
     line = d.on_line(E)
     tr = axle_train("hslm-a3")
     sec = tt.SecondTrain(axle_train("hslm-a5"), -E, "opposite", 12.0)
     V = 300 / 3.6
     opts = AnalysisOptions(output_eccentricity=-E)
-    ref = tt.maxima(tt.history(line, tr, sec, V, 200), opts)
-    errs = {}
-    for N in (25, 50):
-        m = tt.maxima(tt.history(line, tr, sec, V, N), opts)
-        errs[N] = {k: (ref[k] - m[k]) / ref[k] for k in ref}
+    ref = tt.maxima(tt.history(line, tr, sec, V, 100), opts)
+    for N in (10, 20):
+        h = tt.history(line, tr, sec, V, N)
+        m = tt.maxima(h, opts)
         for k in ref:
-            assert -1e-9 <= errs[N][k] <= 1.0 - math.cos(math.pi / N), (N, k, errs[N][k])
-    assert max(errs[50].values()) <= 1.0 - math.cos(math.pi / 50)
+            assert m[k] == pytest.approx(ref[k], rel=1e-10), (N, k)
+    a = np.abs(h.qddot @ line.line_shapes(np.array([0.5 * L]), -E)[0]).max()
+    assert a < (1.0 - 1e-4) * ref["max_acceleration"]
 
 
 # -- the case file and the command -------------------------------------------------------------

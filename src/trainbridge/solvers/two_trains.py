@@ -26,9 +26,8 @@ trains of equal speed with ``offset = 0`` and opposite directions meet at midspa
 The window runs from the first entry to ``2 / n0`` after the last axle of both trains has
 left (the window of one train, docs/results.md, extended to both).
 
-Each train's modal history is exact (:mod:`trainbridge.solvers.moving_loads`):
-
-the exact propagation under the cubic Hermite forcing of
+Each train's modal history is exact (:mod:`trainbridge.solvers.moving_loads`): the exact
+propagation under the quintic Hermite forcing of
 :func:`~trainbridge.solvers.moving_loads.response` (forcing error ``<= 1e-7``), one mode at
 a time (a one-mode view of the structure, read where the shape is largest), on a mirrored
 view ``phi(L - x)`` of the structure for the opposite direction. Each train is padded with
@@ -41,18 +40,30 @@ Maxima
 Two trains at the same speed in the same direction on lines that see the same shapes (no
 torsion modes, or both tracks at one eccentricity) load every mode through the same shapes:
 :func:`sweep_rows` then runs the travelling-loads solver of one train on the axles of both
-(:func:`one_load_path`), whose maxima are exact (every value a value of the exact solution,
-below it only by a missed extremum, as for one train: docs/benchmarks.md); tested against the
-summed histories sampled 3000 times per period (within 2e-6).
+(:func:`one_load_path`).
 
 Otherwise (opposite directions, other speeds, tracks at other eccentricities of a deck with
 torsion) the sum is sampled on one grid with ``samples_per_period`` (default
 :data:`SAMPLES_PER_PERIOD`) points per period of the fastest component (the highest natural
-frequency or the fastest forcing ``k V / 2 pi``). A peak of a harmonic component sampled
-``N`` times per period is underestimated by at most ``1 - cos(pi / N)`` of its amplitude
-(4.9e-4 at ``N = 100``); the sampled maxima are never above the exact ones. The twist is read
-on the grid of :func:`~trainbridge.structures.torsion.deck_twist_grid` (at most 1e-4 low in
-space). ``tests/test_two_tracks.py`` measures the change as the sampling step halves.
+frequency or the fastest forcing ``k V / 2 pi``), and :func:`maxima` locates every candidate
+peak between the samples on the exact summed solution
+(:mod:`trainbridge.solvers.two_trains_peaks`: the grid's exact values at both ends of a bracket,
+the exact forcing of both trains between them, the extremum by Newton's iterations on the
+derivative to 1e-10 of a piece). The twist rows are those of the one-train solver
+(:func:`~trainbridge.solvers.shapes.twist_rows`, the grid of
+:func:`~trainbridge.structures.torsion.deck_twist_grid`, at most 1e-4 low in space), located in
+time like a deflection.
+
+Both ways every reported value is a value of the exact solution (to the forcing error of the
+travelling-loads recurrence, :data:`~trainbridge.solvers.moving_loads.FORCING_TOLERANCE` of the
+forcing), so the maxima are below the exact ones only by that error or a missed peak, as for
+one train (general path: measured at most 9e-7 below over whole envelopes,
+docs/benchmarks.md). Tested against the closed form of the sine modes written in the tests
+(within 2e-7; measured 1e-11 to 1e-9), against the one-train solver where both apply (within
+2e-7; measured 5e-8) and against the grid, which the local solution reproduces between the ends
+of a bracket to 1e-9; the maxima do not change with the grid's density (10, 20 and 100 samples
+per period agree within 1e-10). The sampled rows of before (100 samples per period) were up to
+4.9e-4 low.
 
 Conventions: SI units; deflections and loads positive downward; ``y`` and ``theta`` as in
 :mod:`trainbridge.structures.torsion`.
@@ -68,13 +79,12 @@ import numpy as np
 from ..errors import InputError, check_positive
 from ..trains.second_train import SecondTrain  # re-exported: tests and the case reader build it
 
-SAMPLES_PER_PERIOD = 100
-"""Samples per period of the fastest response component on the common time grid."""
+SAMPLES_PER_PERIOD = 20
+"""Samples per period of the fastest response component on the common time grid (the maxima
+between the samples are located on the exact solution; the grid must resolve the component)."""
 
-_CHUNK = 4096
-"""Time samples per block when reading the twist grid."""
-
-
+MIN_SAMPLES_PER_PERIOD = 8
+"""Fewest samples per period: below, three samples may span more than a peak of |w|."""
 
 
 # -- views of the structure --------------------------------------------------------------------
@@ -268,6 +278,10 @@ class TwoTrackHistory:
         Each train's own modal history on the same grid (first, second).
     structure : object
         The deck seen from the first train's line.
+    runs : tuple of _Run
+        Each train on its line (its entry time, speed and direction): the forcing at any instant.
+    rate : float
+        Fastest component [Hz] (the grid has ``samples_per_period`` samples per period of it).
     """
 
     time: np.ndarray
@@ -275,6 +289,50 @@ class TwoTrackHistory:
     qddot: np.ndarray
     parts: tuple
     structure: object
+    runs: tuple
+    rate: float
+
+    def forcing(self, t) -> np.ndarray:
+        """Modal force per unit modal mass of both trains at times ``t`` [s], ``(t.size, M)``."""
+        t = np.asarray(t, float).ravel()
+        f = np.zeros((t.size, int(self.structure.modes)))
+        for r in self.runs:
+            view = _Mirrored(r.line) if r.opposite else r.line
+            u = r.speed * (t[:, None] - r.entry) - np.asarray(r.train.positions, float)[None, :]
+            ti, k = np.nonzero((u >= 0.0) & (u <= float(r.line.length)))
+            if ti.size:
+                p = np.asarray(r.train.loads, float)[k, None] * np.asarray(view.shapes(u[ti, k]), float)
+                np.add.at(f, ti, p / np.asarray(r.line.modal_masses, float))
+        return f
+
+    def events(self) -> np.ndarray:
+        """Instants [s] inside the window when an axle of either train crosses a support."""
+        ev = []
+        for r in self.runs:
+            view = _Mirrored(r.line) if r.opposite else r.line
+            L = float(r.line.length)
+            sup = np.asarray(view.support_positions, float)
+            s = np.unique(np.concatenate([[0.0, L], sup[(sup > 0.0) & (sup < L)]]))
+            d = np.asarray(r.train.positions, float)
+            ev.append(r.entry + ((d[:, None] + s[None, :]) / r.speed).ravel())
+        ev = np.unique(np.concatenate(ev))
+        return ev[(ev > 0.0) & (ev < self.time[-1])]
+
+    def exact(self, t, derivative: int = 0) -> np.ndarray:
+        """The exact summed ``q`` (``derivative`` 0) or ``q''`` (2) at any times ``t`` [s] of the
+        window, ``(t.size, M)``: the local solution between the two samples around each
+        (:mod:`trainbridge.solvers.two_trains_peaks`)."""
+        from .two_trains_peaks import local_solution
+
+        t = np.asarray(t, float).ravel()
+        n = self.time.size - 1
+        j = np.unique(np.clip(np.searchsorted(self.time, t, side="right") - 1, 0, n - 1))
+        sol = local_solution(self.time, self.q, np.stack([j, j + 1], axis=1), self.forcing,
+                             self.events(), *self._oscillators(), 2.0 * math.pi * self.rate)
+        return sol.at(t, derivative)
+
+    def _oscillators(self):
+        return (np.asarray(self.structure.omegas, float), np.asarray(self.structure.dampings, float))
 
 
 def _runs(structure, first, second: SecondTrain | None, speed: float):
@@ -306,8 +364,8 @@ def history(structure, first, second: SecondTrain | None, speed: float,
     samples_per_period : int
         Time samples per period of the fastest component (module docstring).
     """
-    if int(samples_per_period) < 4:
-        raise InputError("samples_per_period", "must be at least 4")
+    if int(samples_per_period) < MIN_SAMPLES_PER_PERIOD:
+        raise InputError("samples_per_period", f"must be at least {MIN_SAMPLES_PER_PERIOD}")
     runs = _runs(structure, first, second, speed)
     L = float(structure.length)
     tail = 2.0 / float(structure.first_frequency)
@@ -323,29 +381,29 @@ def history(structure, first, second: SecondTrain | None, speed: float,
         parts.append(_general_history(r, padded, times))
     q = sum(p[0] for p in parts)
     qdd = sum(p[1] for p in parts)
-    return TwoTrackHistory(times, q, qdd, tuple(parts), structure)
+    return TwoTrackHistory(times, q, qdd, tuple(parts), structure, tuple(runs), f_hi)
 
 
 def maxima(h: TwoTrackHistory, options) -> dict:
     """Row fields of a history: ``max_displacement`` [m], ``max_acceleration`` [m/s^2] over the
     output points on the output line, ``max_twist`` [m over 3 m] on a deck with torsion, and the
-    positions of the maxima when there are several output points."""
-    from ..structures.torsion import twist_matrix
-    from .shapes import output_matrix, output_positions
+    positions of the maxima when there are several output points. Exact maxima: the samples and,
+    around every candidate peak, the exact solution between them
+    (:func:`~trainbridge.solvers.two_trains_peaks.exact_maxima`)."""
+    from .shapes import output_matrix, output_positions, twist_rows
+    from .two_trains_peaks import Output, exact_maxima
 
     phi, fr = output_matrix(h.structure, options), [float(p) for p in output_positions(options)]
-    w = np.abs(h.q @ phi.T)
-    a = np.abs(h.qddot @ phi.T)
-    out = {"max_displacement": float(w.max()), "max_acceleration": float(a.max())}
-    tw = twist_matrix(h.structure)
+    tw = twist_rows(h.structure)
+    outputs = [Output(phi, 0), Output(phi, 2)] + ([Output(tw, 0)] if tw.shape[0] else [])
+    found = exact_maxima(h.time, h.q, h.qddot, outputs, h.forcing, h.events(), *h._oscillators(),
+                         2.0 * math.pi * h.rate)
+    out = {"max_displacement": found[0][0], "max_acceleration": found[1][0]}
     if tw.shape[0]:
-        top = 0.0
-        for s in range(0, h.q.shape[0], _CHUNK):
-            top = max(top, float(np.abs(h.q[s:s + _CHUNK] @ tw.T).max()))
-        out["max_twist"] = top
+        out["max_twist"] = found[2][0]
     if len(fr) > 1:
-        out["max_displacement_position"] = fr[int(np.argmax(w.max(axis=0)))]
-        out["max_acceleration_position"] = fr[int(np.argmax(a.max(axis=0)))]
+        out["max_displacement_position"] = fr[found[0][1]]
+        out["max_acceleration_position"] = fr[found[1][1]]
     return out
 
 
@@ -407,9 +465,9 @@ def sweep_rows(structure, first, second: SecondTrain, speeds, options=None, prog
     on the deck; ``progress(done, total)`` after each speed.
 
     Same speed and direction on lines of the same shapes (:func:`one_load_path`): the exact maxima
-    of the travelling-loads solver for the axles of both trains, as for one train (every value
-    a value of the exact solution). Otherwise both modal histories summed on a common grid and
-    sampled (module docstring: at most ``1 - cos(pi / samples_per_period)`` low)."""
+    of the travelling-loads solver for the axles of both trains, as for one train. Otherwise both
+    modal histories summed on a common grid and their exact maxima between the samples
+    (:func:`maxima`). Every value a value of the exact solution (module docstring)."""
     from ..options import AnalysisOptions
     from ..rows import make_row
     from .moving_loads import sweep_rows as one_train_rows
@@ -442,17 +500,20 @@ def cost(structure, first, second: SecondTrain | None, speeds, options=None,
     bound and 6 samples per period of the highest mode: an upper bound for every mode), every
     axle of the train at every sub-step: work ``M x sub-steps x axles`` per train, as the history
     of travelling loads counts it; the output and twist rows read at every sample count 1/50 per
-    row and mode (measured about 10 ns against 0.5 us per mode, axle and step). Measured on a
-    25 m deck, 4 and 7 modes, HSLM-A1 + HSLM-A4: 5e6 to 7e6 of this work per second on a loaded
-    core, so the estimate errs on the side of refusing. Memory: the modal histories of both
-    trains and their sum (``6 n M`` floats), the outputs and one block of twist samples.
+    row and mode (measured about 10 ns against 0.5 us per mode, axle and step); the exact peaks
+    between the samples (a few brackets per passage, :mod:`.two_trains_peaks`) are not counted
+    (under a tenth of a passage, docs/benchmarks.md). Measured on a 25 m deck, 4 and 7 modes,
+    HSLM-A1 + HSLM-A4: 5e6 to 7e6 of this work per second on a loaded core, so the estimate errs
+    on the side of refusing. Memory: the modal histories of both trains and their sum
+    (``6 n M`` floats), the outputs and the blocks of rows read for the candidate peaks.
     ``second`` None: the first train alone on the same grid rules.
     """
     from ..options import AnalysisOptions
-    from ..structures.torsion import twist_matrix
     from .cost import ROW_BYTES, Cost, frequency_field, name_drivers
     from .moving_loads import SAMPLES_PER_PERIOD as SWEEP_SPP
     from .moving_loads import shape_table
+    from .shapes import twist_rows
+    from .two_trains_peaks import ROW_BLOCK
 
     opts = options or AnalysisOptions()
     v = np.atleast_1d(np.asarray(speeds, float))
@@ -465,7 +526,8 @@ def cost(structure, first, second: SecondTrain | None, speeds, options=None,
     L = float(structure.length)
     tail = 2.0 / float(structure.first_frequency)
     n_out = len(opts.positions) if opts.positions is not None else 1
-    n_tw = int(twist_matrix(structure).shape[0])
+    n_tw = int(twist_rows(structure).shape[0])
+    block = min(ROW_BLOCK, max(n_out, n_tw))
 
     def line_data(line):
         """(highest natural frequency [Hz], forced frequency per m/s [1/m], step length [m])"""
@@ -491,7 +553,7 @@ def cost(structure, first, second: SecondTrain | None, speeds, options=None,
             work += M * n * max(1, -(-fine // n)) * axles
         work += n * M * (2 * n_out + n_tw) / 50.0
         steps += n
-        transient = max(transient, 8.0 * n * (6 * M + 2 * n_out + 1) + 8.0 * _CHUNK * n_tw)
+        transient = max(transient, 8.0 * n * (6 * M + 2 * n_out + 1 + 4 * block))
         if n > top[0]:
             top = (n, f_hi * int(samples_per_period), t_end, len(ends) > 1 and ends[1] > ends[0])
     c = Cost(steps, work, ROW_BYTES * v.size, transient, float(v.size), M)

@@ -1,0 +1,141 @@
+"""Benchmark: two trains at once (``[train.second]``), exact maxima against sampled ones.
+
+Cases (travelling loads, the rows of ``trainbridge run``):
+
+* ``torsion``: the 25 m deck of docs/torsion.md (22 t/m, n0 6 Hz, 3 bending + 2 torsion modes,
+  GJ 1.46e10 N m^2, Ip 112 500 kg m, zeta 2 %), HSLM-A3 on the track e = +2.2 m and HSLM-A5
+  crossing it on e = -2.2 m (offset 12 m), read at midspan on the other track, with the twist;
+* ``three-span``: a continuous deck 20 + 25 + 20 m (15 t/m, EI 3e10 N m^2, zeta 1 %, 4 modes),
+  HSLM-A1 and HSLM-A4 crossing (offset 0), read at 0.25, 0.5 and 0.75 of the length.
+
+Per case, the speeds of ``--kmh`` (default 150-400 every 10 km/h); each is run in the same
+process, alternately, by
+
+* ``one train``: the one-train solver (``moving_loads.sweep_rows``) for the first train alone on
+  its track: the baseline of the ratios;
+* ``sampled N``: the summed histories at ``N`` samples per period of the fastest component and
+  their largest samples (the rows of before, N = 100);
+* ``exact N``: the summed histories at ``N`` samples per period and the exact maxima between the
+  samples (``two_trains.sweep_rows``).
+
+CPU time per passage (``time.process_time``, one thread) and its ratio against one train; the
+accuracy as the relative difference to a reference over all speeds (most negative, most
+positive): on the sine deck the closed form of the tests (``tests/_two_trains_closed_form.py``,
+sampled in levels to 20 000 per period near the peaks, at most 1.2e-8 low) for every
+``--every``-th speed; on the three-span deck the exact rows at the densest grid of ``--spp``.
+
+Usage: ``python benchmarks/bench_two_trains.py [--case torsion three-span] [--spp 10 25 100]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+
+import numpy as np
+
+from trainbridge import Bridge
+from trainbridge.options import AnalysisOptions
+from trainbridge.solvers import moving_loads as ml
+from trainbridge.solvers import two_trains as tt
+from trainbridge.solvers.shapes import output_matrix, twist_rows
+from trainbridge.structures import ContinuousBeam
+from trainbridge.structures.torsion import TorsionalDeck, twist_matrix
+from trainbridge.trains.library import axle_train
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "tests"))
+from _two_trains_closed_form import closed_form_maxima  # noqa: E402 (the tests' reference)
+
+KEYS = ("max_displacement", "max_acceleration", "max_twist")
+
+
+def case(name):
+    """``(structure, first, second, options, closed form?)``."""
+    if name == "torsion":
+        b = Bridge(span=25.0, mass_per_length=22000.0, frequency=6.0, damping=0.02, modes=3)
+        line = TorsionalDeck(b, 1.46e10, 112500.0, 2, torsion_damping=0.02).on_line(2.2)
+        second = tt.SecondTrain(axle_train("hslm-a5"), -2.2, "opposite", 12.0)
+        return line, axle_train("hslm-a3"), second, AnalysisOptions(output_eccentricity=-2.2), True
+    beam = ContinuousBeam(spans=(20.0, 25.0, 20.0), mass_per_length=15000.0, bending_stiffness=3.0e10,
+                          damping=0.01, modes=4)
+    second = tt.SecondTrain(axle_train("hslm-a4"), 0.0, "opposite", 0.0)
+    return beam, axle_train("hslm-a1"), second, AnalysisOptions(positions=(0.25, 0.5, 0.75)), False
+
+
+def sampled(structure, first, second, speed, options, spp):
+    """The rows of before: the largest samples of the summed histories."""
+    h = tt.history(structure, first, second, speed, spp)
+    phi = output_matrix(structure, options)
+    out = {"max_displacement": float(np.abs(h.q @ phi.T).max()),
+           "max_acceleration": float(np.abs(h.qddot @ phi.T).max())}
+    tw = twist_rows(structure)
+    if tw.shape[0]:
+        out["max_twist"] = float(np.abs(h.q @ tw.T).max())
+    return out
+
+
+def timed(f):
+    t0 = time.process_time()
+    r = f()
+    return time.process_time() - t0, r
+
+
+def run(name, kmh, spps, every):
+    structure, first, second, opts, closed = case(name)
+    v = np.asarray(kmh, float) / 3.6
+    methods = [("one train", lambda s: ml.sweep_rows(structure, first, [s], opts)[0])]
+    methods += [(f"sampled {n}", lambda s, n=n: sampled(structure, first, second, s, opts, n)) for n in (100,)]
+    methods += [(f"exact {n}", lambda s, n=n: tt.sweep_rows(structure, first, second, [s], opts, None, n)[0])
+                for n in spps]
+    for _, f in methods:  # compile and warm up
+        f(float(v[0]))
+    cpu = {m: 0.0 for m, _ in methods}
+    rows = {m: [] for m, _ in methods}
+    for s in v:
+        for m, f in methods:
+            dt, r = timed(lambda f=f: f(float(s)))
+            cpu[m] += dt
+            rows[m].append(r)
+    refs = {}
+    if closed:
+        tw = twist_matrix(structure)
+        for j in range(0, v.size, every):
+            ref = closed_form_maxima(structure, first, second, float(v[j]), output_matrix(structure, opts),
+                                     tw if tw.shape[0] else None)
+            refs[j] = dict(zip(KEYS, (r[0] for r in ref)))
+    else:
+        refs = {j: rows[f"exact {max(spps)}"][j] for j in range(v.size)}
+    print(f"\n{name}: {v.size} speeds {kmh[0]:g}-{kmh[-1]:g} km/h; reference "
+          + ("closed form" if closed else f"exact {max(spps)}") + f" at {len(refs)} speeds; "
+          f"load {os.getloadavg()[0]:.2f}")
+    keys = [k for k in KEYS if k in rows["one train"][0] or k in rows[f"exact {max(spps)}"][0]]
+    print("| method | ms per passage | x one train | " + " | ".join(keys) + " |")
+    print("|---|---:|---:|" + "---|" * len(keys))
+    base = cpu["one train"]
+    for m, _ in methods:
+        errs = []
+        for k in keys:
+            if m == "one train":
+                errs.append("-")
+                continue
+            e = [rows[m][j][k] / ref[k] - 1.0 for j, ref in refs.items()]
+            errs.append(f"{min(e):+.1e} / {max(e):+.1e}")
+        print(f"| {m} | {1e3 * cpu[m] / v.size:.1f} | {cpu[m] / base:.2f} | " + " | ".join(errs) + " |")
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--case", nargs="+", default=["torsion", "three-span"], choices=["torsion", "three-span"])
+    p.add_argument("--spp", nargs="+", type=int, default=[10, 25, 100])
+    p.add_argument("--kmh", nargs="+", type=float, default=list(np.arange(150.0, 401.0, 10.0)))
+    p.add_argument("--every", type=int, default=5, help="closed-form reference every this many speeds")
+    a = p.parse_args(argv)
+    for name in a.case:
+        run(name, a.kmh, a.spp, a.every)
+
+
+if __name__ == "__main__":
+    main()
