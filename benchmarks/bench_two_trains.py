@@ -8,8 +8,8 @@ Cases (travelling loads, the rows of ``trainbridge run``):
 * ``three-span``: a continuous deck 20 + 25 + 20 m (15 t/m, EI 3e10 N m^2, zeta 1 %, 4 modes),
   HSLM-A1 and HSLM-A4 crossing (offset 0), read at 0.25, 0.5 and 0.75 of the length.
 
-Per case, the speeds of ``--kmh`` (default 150-400 every 10 km/h); each is run in the same
-process, alternately, by
+Per case, the speeds of ``--kmh`` (default 150-400 every 10 km/h) swept in the same process,
+alternately, ``--repeats`` times, by
 
 * ``one train``: the one-train solver (``moving_loads.sweep_rows``) for the first train alone on
   its track: the baseline of the ratios;
@@ -18,7 +18,8 @@ process, alternately, by
 * ``exact N``: the summed histories at ``N`` samples per period and the exact maxima between the
   samples (``two_trains.sweep_rows``).
 
-CPU time per passage (``time.process_time``, one thread) and its ratio against one train; the
+CPU time per passage (``time.process_time``, mean over the repeats; run it with
+``NUMBA_NUM_THREADS=1``) and its ratio against one train; the
 accuracy as the relative difference to a reference over all speeds (most negative, most
 positive): on the sine deck the closed form of the tests (``tests/_two_trains_closed_form.py``,
 sampled in levels to 20 000 per period near the peaks, at most 1.2e-8 low) for every
@@ -83,22 +84,21 @@ def timed(f):
     return time.process_time() - t0, r
 
 
-def run(name, kmh, spps, every):
+def run(name, kmh, spps, every, repeats):
     structure, first, second, opts, closed = case(name)
     v = np.asarray(kmh, float) / 3.6
-    methods = [("one train", lambda s: ml.sweep_rows(structure, first, [s], opts)[0])]
-    methods += [(f"sampled {n}", lambda s, n=n: sampled(structure, first, second, s, opts, n)) for n in (100,)]
-    methods += [(f"exact {n}", lambda s, n=n: tt.sweep_rows(structure, first, second, [s], opts, None, n)[0])
+    methods = [("one train", lambda v: ml.sweep_rows(structure, first, v, opts))]
+    methods += [("sampled 100", lambda v: [sampled(structure, first, second, float(s), opts, 100) for s in v])]
+    methods += [(f"exact {n}", lambda v, n=n: tt.sweep_rows(structure, first, second, v, opts, None, n))
                 for n in spps]
     for _, f in methods:  # compile and warm up
-        f(float(v[0]))
+        f(v[:1])
     cpu = {m: 0.0 for m, _ in methods}
-    rows = {m: [] for m, _ in methods}
-    for s in v:
+    rows = {}
+    for _ in range(repeats):  # every method sweeps all speeds, in turn
         for m, f in methods:
-            dt, r = timed(lambda f=f: f(float(s)))
-            cpu[m] += dt
-            rows[m].append(r)
+            dt, rows[m] = timed(lambda f=f: f(v))
+            cpu[m] += dt / repeats
     refs = {}
     if closed:
         tw = twist_matrix(structure)
@@ -132,9 +132,10 @@ def main(argv=None):
     p.add_argument("--spp", nargs="+", type=int, default=[10, 25, 100])
     p.add_argument("--kmh", nargs="+", type=float, default=list(np.arange(150.0, 401.0, 10.0)))
     p.add_argument("--every", type=int, default=5, help="closed-form reference every this many speeds")
+    p.add_argument("--repeats", type=int, default=3, help="sweeps per method, alternated")
     a = p.parse_args(argv)
     for name in a.case:
-        run(name, a.kmh, a.spp, a.every)
+        run(name, a.kmh, a.spp, a.every, a.repeats)
 
 
 if __name__ == "__main__":

@@ -72,7 +72,7 @@ Conventions: SI units; deflections and loads positive downward; ``y`` and ``thet
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -122,10 +122,19 @@ class _Mirrored:
 
 @dataclass(frozen=True, eq=False)
 class _OneMode:
-    """Mode ``i`` of ``base`` alone (a one-mode structure of the protocol; window of ``base``)."""
+    """Mode ``i`` of ``base`` alone (a one-mode structure of the protocol; window of ``base``).
+    Its shapes are kept once read (the travelling-loads solver tabulates them at every speed)."""
 
     base: object
     i: int
+    _read: dict = field(default_factory=dict, init=False, repr=False)
+
+    def _kept(self, name, x):
+        x = np.asarray(x, float)
+        key = (name, x.shape, x.tobytes())
+        if key not in self._read:
+            self._read[key] = self._pick(getattr(self.base, name)(x))
+        return self._read[key]
 
     @property
     def length(self):
@@ -165,13 +174,13 @@ class _OneMode:
     sine_span = None
 
     def shapes(self, x):
-        return self._pick(self.base.shapes(x))
+        return self._kept("shapes", x)
 
     def shape_slopes(self, x):
-        return self._pick(self.base.shape_slopes(x))
+        return self._kept("shape_slopes", x)
 
     def shape_curvatures(self, x):
-        return self._pick(self.base.shape_curvatures(x))
+        return self._kept("shape_curvatures", x)
 
 
 @dataclass(frozen=True, eq=False)
@@ -215,6 +224,51 @@ def _sine_groups(structure):
 
 # -- one train's modal history -------------------------------------------------------------------
 
+@dataclass(frozen=True, eq=False)
+class _Track:
+    """One train's line prepared for the per-mode propagation (the same at every speed).
+
+    ``view``: the line seen from the train's entry (mirrored for the opposite direction);
+    ``modes``: per excited mode ``(i, one-mode view, read point [m], shape there)``;
+    ``natural``: highest natural frequency [Hz]; ``forced``: fastest forcing frequency per unit
+    speed [1/m]; ``step_length``: the recurrence's forcing step [m] (:func:`.moving_loads.shape_table`).
+    """
+
+    line: object
+    opposite: bool
+    view: object
+    modes: tuple
+    natural: float
+    forced: float
+    step_length: float
+
+    def frequency(self, speed: float) -> float:
+        """Fastest component [Hz] at ``speed`` [m/s]: the highest natural frequency or forcing."""
+        return max(self.natural, self.forced * speed)
+
+
+def _track(line, opposite: bool) -> _Track:
+    from .moving_loads import shape_table
+
+    view = _Mirrored(line) if opposite else line
+    L = float(line.length)
+    sup = np.asarray(view.support_positions, float)
+    x = np.unique(np.concatenate([np.linspace(0.0, L, 2001), sup]))
+    x = x[(x > 0.0) & (x < L)]
+    phi = np.asarray(view.shapes(x), float)
+    modes = []
+    for i in range(int(line.modes)):
+        k = int(np.argmax(np.abs(phi[:, i])))
+        if abs(phi[k, i]) > 0.0:
+            modes.append((i, _OneMode(view, i), float(x[k]), float(phi[k, i])))
+    table = shape_table(line)
+    groups = _sine_groups(line)
+    forced = (max(float(g[2].max()) for g in groups) / (2.0 * groups[0][1]) if groups is not None
+              else table.wavenumber / (2.0 * math.pi))
+    return _Track(line, opposite, view, tuple(modes), float(np.max(line.frequencies)), forced,
+                  table.step_length)
+
+
 @dataclass(frozen=True)
 class _Run:
     """One train on its line: ``line`` the structure seen from its track, entry time [s]."""
@@ -224,41 +278,21 @@ class _Run:
     speed: float
     entry: float
     opposite: bool
-
-
-def _highest_frequency(line, speed: float) -> float:
-    """Fastest component [Hz]: the highest natural frequency or the fastest forcing ``k V / 2 pi``."""
-    from .moving_loads import shape_table
-
-    groups = _sine_groups(line)
-    if groups is not None:
-        forced = max(float(g[2].max()) for g in groups) * speed / (2.0 * groups[0][1])
-    else:
-        forced = shape_table(line).wavenumber * speed / (2.0 * math.pi)
-    return max(float(np.max(line.frequencies)), forced)
+    track: _Track
 
 
 def _general_history(run: _Run, padded, times):
     from .moving_loads import analysis_duration, response
 
-    base = _Mirrored(run.line) if run.opposite else run.line
     M = int(run.line.modes)
     q = np.zeros((times.size, M))
     qdd = np.zeros_like(q)
-    L = float(run.line.length)
-    sup = np.asarray(base.support_positions, float)
-    x = np.unique(np.concatenate([np.linspace(0.0, L, 2001), sup]))
-    x = x[(x > 0.0) & (x < L)]
-    phi = np.asarray(base.shapes(x), float)
     # the train's own window: the common one, or within 1e-9 of it when no axle was padded
-    grid = np.linspace(0.0, analysis_duration(base, padded, run.speed), times.size)
-    for i in range(M):
-        k = int(np.argmax(np.abs(phi[:, i])))
-        if abs(phi[k, i]) == 0.0:
-            continue
-        w, a = response(_OneMode(base, i), padded, run.speed, grid, float(x[k]))
-        q[:, i] = w / phi[k, i]
-        qdd[:, i] = a / phi[k, i]
+    grid = np.linspace(0.0, analysis_duration(run.track.view, padded, run.speed), times.size)
+    for i, one, x, phi in run.track.modes:
+        w, a = response(one, padded, run.speed, grid, x)
+        q[:, i] = w / phi
+        qdd[:, i] = a / phi
     return q, qdd
 
 
@@ -297,7 +331,7 @@ class TwoTrackHistory:
         t = np.asarray(t, float).ravel()
         f = np.zeros((t.size, int(self.structure.modes)))
         for r in self.runs:
-            view = _Mirrored(r.line) if r.opposite else r.line
+            view = r.track.view
             u = r.speed * (t[:, None] - r.entry) - np.asarray(r.train.positions, float)[None, :]
             ti, k = np.nonzero((u >= 0.0) & (u <= float(r.line.length)))
             if ti.size:
@@ -309,7 +343,7 @@ class TwoTrackHistory:
         """Instants [s] inside the window when an axle of either train crosses a support."""
         ev = []
         for r in self.runs:
-            view = _Mirrored(r.line) if r.opposite else r.line
+            view = r.track.view
             L = float(r.line.length)
             sup = np.asarray(view.support_positions, float)
             s = np.unique(np.concatenate([[0.0, L], sup[(sup > 0.0) & (sup < L)]]))
@@ -335,21 +369,29 @@ class TwoTrackHistory:
         return (np.asarray(self.structure.omegas, float), np.asarray(self.structure.dampings, float))
 
 
-def _runs(structure, first, second: SecondTrain | None, speed: float):
+def _tracks(structure, second: SecondTrain | None) -> tuple:
+    """The first train's track and the second's (on its line, in its direction)."""
     from ..structures.torsion import on_line
 
+    if second is None:
+        return (_track(structure, False),)
+    line2 = on_line(getattr(structure, "deck", structure), second.eccentricity, "train.second.eccentricity")
+    return _track(structure, False), _track(line2, second.direction == "opposite")
+
+
+def _runs(structure, first, second: SecondTrain | None, speed: float, tracks=None):
     V1 = check_positive("speeds", speed)
-    runs = [_Run(structure, first, V1, 0.0, False)]
+    tracks = tracks or _tracks(structure, second)
+    runs = [_Run(structure, first, V1, 0.0, False, tracks[0])]
     if second is not None:
-        line2 = on_line(getattr(structure, "deck", structure), second.eccentricity, "train.second.eccentricity")
         V2 = second.speed if second.speed is not None else V1
-        runs.append(_Run(line2, second.train, V2, second.offset / V2, second.direction == "opposite"))
+        runs.append(_Run(tracks[1].line, second.train, V2, second.offset / V2, tracks[1].opposite, tracks[1]))
     t0 = min(r.entry for r in runs)
-    return [_Run(r.line, r.train, r.speed, r.entry - t0, r.opposite) for r in runs]
+    return [_Run(r.line, r.train, r.speed, r.entry - t0, r.opposite, r.track) for r in runs]
 
 
 def history(structure, first, second: SecondTrain | None, speed: float,
-            samples_per_period: int = SAMPLES_PER_PERIOD) -> TwoTrackHistory:
+            samples_per_period: int = SAMPLES_PER_PERIOD, tracks=None) -> TwoTrackHistory:
     """Exact modal histories of the first train (on ``structure``'s line) and ``second`` at ``speed``.
 
     Parameters
@@ -363,15 +405,17 @@ def history(structure, first, second: SecondTrain | None, speed: float,
         The first train's speed [m/s].
     samples_per_period : int
         Time samples per period of the fastest component (module docstring).
+    tracks : optional
+        The trains' tracks prepared once for several speeds (:func:`sweep_rows`).
     """
     if int(samples_per_period) < MIN_SAMPLES_PER_PERIOD:
         raise InputError("samples_per_period", f"must be at least {MIN_SAMPLES_PER_PERIOD}")
-    runs = _runs(structure, first, second, speed)
+    runs = _runs(structure, first, second, speed, tracks)
     L = float(structure.length)
     tail = 2.0 / float(structure.first_frequency)
     ends = [r.entry + (float(np.max(r.train.positions)) + L) / r.speed for r in runs]
     t_end = max(ends) + tail
-    f_hi = max(_highest_frequency(r.line, r.speed) for r in runs)
+    f_hi = max(r.track.frequency(r.speed) for r in runs)
     n = max(2, int(math.ceil(t_end * f_hi * int(samples_per_period))))
     times = np.linspace(0.0, t_end, n + 1)
     parts = []
@@ -478,8 +522,9 @@ def sweep_rows(structure, first, second: SecondTrain, speeds, options=None, prog
     if merged is not None:
         return one_train_rows(structure, merged, v, opts, progress)
     rows = []
+    tracks = _tracks(structure, second)
     for j, s in enumerate(v):
-        m = maxima(history(structure, first, second, float(s), samples_per_period), opts)
+        m = maxima(history(structure, first, second, float(s), samples_per_period, tracks), opts)
         rows.append(make_row(row_name(first, second), float(s), **m))
         if progress is not None:
             progress(j + 1, v.size)
@@ -511,7 +556,6 @@ def cost(structure, first, second: SecondTrain | None, speeds, options=None,
     from ..options import AnalysisOptions
     from .cost import ROW_BYTES, Cost, frequency_field, name_drivers
     from .moving_loads import SAMPLES_PER_PERIOD as SWEEP_SPP
-    from .moving_loads import shape_table
     from .shapes import twist_rows
     from .two_trains_peaks import ROW_BLOCK
 
@@ -529,25 +573,17 @@ def cost(structure, first, second: SecondTrain | None, speeds, options=None,
     n_tw = int(twist_rows(structure).shape[0])
     block = min(ROW_BLOCK, max(n_out, n_tw))
 
-    def line_data(line):
-        """(highest natural frequency [Hz], forced frequency per m/s [1/m], step length [m])"""
-        table = shape_table(line)
-        groups = _sine_groups(line)
-        per_speed = (max(float(g[2].max()) for g in groups) / (2.0 * groups[0][1]) if groups
-                     else table.wavenumber / (2.0 * math.pi))
-        return float(np.max(line.frequencies)), per_speed, table.step_length
-
     steps = work = transient = 0.0
     top = (0.0, 0.0, 0.0)  # (samples, rate, window) of the largest passage
-    data = None  # per train: its line's data (the same line at every speed)
+    tracks = _tracks(structure, second)
     for s in v:
-        runs = _runs(structure, first, second, float(s))
-        data = data or [line_data(r.line) for r in runs]
+        runs = _runs(structure, first, second, float(s), tracks)
         ends = [r.entry + (float(np.max(r.train.positions)) + L) / r.speed for r in runs]
         t_end = max(ends) + tail
-        f_hi = max(max(f, c * r.speed) for (f, c, _), r in zip(data, runs))
+        f_hi = max(r.track.frequency(r.speed) for r in runs)
         n = max(2, int(math.ceil(t_end * f_hi * int(samples_per_period))))
-        for (f, _, h_vl), r in zip(data, runs):
+        for r in runs:
+            h_vl, f = r.track.step_length, r.track.natural
             fine = max(8, int(math.ceil(t_end / min(h_vl / r.speed, 1.0 / (SWEEP_SPP * f)))))
             axles = int(np.asarray(r.train.positions).size) + 1  # + the window's zero-load axle
             work += M * n * max(1, -(-fine // n)) * axles
