@@ -547,11 +547,12 @@ def cost(structure, first, second: SecondTrain | None, speeds, options=None,
     of travelling loads counts it; the output and twist rows read at every sample count 1/50 per
     row and mode (measured about 10 ns against 0.5 us per mode, axle and step); the exact peaks
     between the samples (a few brackets per passage, :mod:`.two_trains_peaks`) are not counted
-    (under a tenth of a passage, docs/benchmarks.md). Measured on a 25 m deck, 4 and 7 modes,
-    HSLM-A1 + HSLM-A4: 5e6 to 7e6 of this work per second on a loaded core, so the estimate errs
-    on the side of refusing. Memory: the modal histories of both trains and their sum
-    (``6 n M`` floats), the outputs and the blocks of rows read for the candidate peaks.
-    ``second`` None: the first train alone on the same grid rules.
+    (measured 7 to 14 % of a passage, docs/benchmarks.md). Measured on a 25 m deck, 4 and 7 modes,
+    HSLM-A1 crossing HSLM-A4: 2.5e7 to 3.9e7 of this work per second on a loaded core, far above
+    the rate the work limit assumes, so the estimate errs on the side of refusing. Memory: the
+    modal histories of both trains and their sum (``6 n M`` floats), the outputs and the blocks
+    of rows read for the candidate peaks. ``second`` None: the first train alone on the same
+    grid rules.
     """
     from ..options import AnalysisOptions
     from .cost import ROW_BYTES, Cost, frequency_field, name_drivers
