@@ -26,9 +26,8 @@ trains of equal speed with ``offset = 0`` and opposite directions meet at midspa
 The window runs from the first entry to ``2 / n0`` after the last axle of both trains has
 left (the window of one train, docs/results.md, extended to both).
 
-Each train's modal history is exact (:mod:`trainbridge.solvers.moving_loads`):
-
-the exact propagation under the cubic Hermite forcing of
+Each train's modal history is exact (:mod:`trainbridge.solvers.moving_loads`): the exact
+propagation under the quintic Hermite forcing of
 :func:`~trainbridge.solvers.moving_loads.response` (forcing error ``<= 1e-7``), one mode at
 a time (a one-mode view of the structure, read where the shape is largest), on a mirrored
 view ``phi(L - x)`` of the structure for the opposite direction. Each train is padded with
@@ -41,18 +40,30 @@ Maxima
 Two trains at the same speed in the same direction on lines that see the same shapes (no
 torsion modes, or both tracks at one eccentricity) load every mode through the same shapes:
 :func:`sweep_rows` then runs the travelling-loads solver of one train on the axles of both
-(:func:`one_load_path`), whose maxima are exact (every value a value of the exact solution,
-below it only by a missed extremum, as for one train: docs/benchmarks.md); tested against the
-summed histories sampled 3000 times per period (within 2e-6).
+(:func:`one_load_path`).
 
 Otherwise (opposite directions, other speeds, tracks at other eccentricities of a deck with
 torsion) the sum is sampled on one grid with ``samples_per_period`` (default
 :data:`SAMPLES_PER_PERIOD`) points per period of the fastest component (the highest natural
-frequency or the fastest forcing ``k V / 2 pi``). A peak of a harmonic component sampled
-``N`` times per period is underestimated by at most ``1 - cos(pi / N)`` of its amplitude
-(4.9e-4 at ``N = 100``); the sampled maxima are never above the exact ones. The twist is read
-on the grid of :func:`~trainbridge.structures.torsion.deck_twist_grid` (at most 1e-4 low in
-space). ``tests/test_two_tracks.py`` measures the change as the sampling step halves.
+frequency or the fastest forcing ``k V / 2 pi``), and :func:`maxima` locates every candidate
+peak between the samples on the exact summed solution
+(:mod:`trainbridge.solvers.two_trains_peaks`: the grid's exact values at both ends of a bracket,
+the exact forcing of both trains between them, the extremum by Newton's iterations on the
+derivative to 1e-10 of a piece). The twist rows are those of the one-train solver
+(:func:`~trainbridge.solvers.shapes.twist_rows`, the grid of
+:func:`~trainbridge.structures.torsion.deck_twist_grid`, at most 1e-4 low in space), located in
+time like a deflection.
+
+Both ways every reported value is a value of the exact solution (to the forcing error of the
+travelling-loads recurrence, :data:`~trainbridge.solvers.moving_loads.FORCING_TOLERANCE` of the
+forcing), so the maxima are below the exact ones only by that error or a missed peak, as for
+one train (general path: measured at most 9e-7 below over whole envelopes,
+docs/benchmarks.md). Tested against the closed form of the sine modes written in the tests
+(within 2e-7; measured 1e-11 to 1e-9), against the one-train solver where both apply (within
+2e-7; measured 5e-8) and against the grid, which the local solution reproduces between the ends
+of a bracket to 1e-9; the maxima do not change with the grid's density (10, 20 and 100 samples
+per period agree within 1e-10). The sampled rows of before (100 samples per period) were up to
+4.9e-4 low.
 
 Conventions: SI units; deflections and loads positive downward; ``y`` and ``theta`` as in
 :mod:`trainbridge.structures.torsion`.
@@ -61,20 +72,19 @@ Conventions: SI units; deflections and loads positive downward; ``y`` and ``thet
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import InputError, check_positive
 from ..trains.second_train import SecondTrain  # re-exported: tests and the case reader build it
 
-SAMPLES_PER_PERIOD = 100
-"""Samples per period of the fastest response component on the common time grid."""
+SAMPLES_PER_PERIOD = 20
+"""Samples per period of the fastest response component on the common time grid (the maxima
+between the samples are located on the exact solution; the grid must resolve the component)."""
 
-_CHUNK = 4096
-"""Time samples per block when reading the twist grid."""
-
-
+MIN_SAMPLES_PER_PERIOD = 8
+"""Fewest samples per period: below, three samples may span more than a peak of |w|."""
 
 
 # -- views of the structure --------------------------------------------------------------------
@@ -112,10 +122,19 @@ class _Mirrored:
 
 @dataclass(frozen=True, eq=False)
 class _OneMode:
-    """Mode ``i`` of ``base`` alone (a one-mode structure of the protocol; window of ``base``)."""
+    """Mode ``i`` of ``base`` alone (a one-mode structure of the protocol; window of ``base``).
+    Its shapes are kept once read (the travelling-loads solver tabulates them at every speed)."""
 
     base: object
     i: int
+    _read: dict = field(default_factory=dict, init=False, repr=False)
+
+    def _kept(self, name, x):
+        x = np.asarray(x, float)
+        key = (name, x.shape, x.tobytes())
+        if key not in self._read:
+            self._read[key] = self._pick(getattr(self.base, name)(x))
+        return self._read[key]
 
     @property
     def length(self):
@@ -155,13 +174,13 @@ class _OneMode:
     sine_span = None
 
     def shapes(self, x):
-        return self._pick(self.base.shapes(x))
+        return self._kept("shapes", x)
 
     def shape_slopes(self, x):
-        return self._pick(self.base.shape_slopes(x))
+        return self._kept("shape_slopes", x)
 
     def shape_curvatures(self, x):
-        return self._pick(self.base.shape_curvatures(x))
+        return self._kept("shape_curvatures", x)
 
 
 @dataclass(frozen=True, eq=False)
@@ -205,6 +224,51 @@ def _sine_groups(structure):
 
 # -- one train's modal history -------------------------------------------------------------------
 
+@dataclass(frozen=True, eq=False)
+class _Track:
+    """One train's line prepared for the per-mode propagation (the same at every speed).
+
+    ``view``: the line seen from the train's entry (mirrored for the opposite direction);
+    ``modes``: per excited mode ``(i, one-mode view, read point [m], shape there)``;
+    ``natural``: highest natural frequency [Hz]; ``forced``: fastest forcing frequency per unit
+    speed [1/m]; ``step_length``: the recurrence's forcing step [m] (:func:`.moving_loads.shape_table`).
+    """
+
+    line: object
+    opposite: bool
+    view: object
+    modes: tuple
+    natural: float
+    forced: float
+    step_length: float
+
+    def frequency(self, speed: float) -> float:
+        """Fastest component [Hz] at ``speed`` [m/s]: the highest natural frequency or forcing."""
+        return max(self.natural, self.forced * speed)
+
+
+def _track(line, opposite: bool) -> _Track:
+    from .moving_loads import shape_table
+
+    view = _Mirrored(line) if opposite else line
+    L = float(line.length)
+    sup = np.asarray(view.support_positions, float)
+    x = np.unique(np.concatenate([np.linspace(0.0, L, 2001), sup]))
+    x = x[(x > 0.0) & (x < L)]
+    phi = np.asarray(view.shapes(x), float)
+    modes = []
+    for i in range(int(line.modes)):
+        k = int(np.argmax(np.abs(phi[:, i])))
+        if abs(phi[k, i]) > 0.0:
+            modes.append((i, _OneMode(view, i), float(x[k]), float(phi[k, i])))
+    table = shape_table(line)
+    groups = _sine_groups(line)
+    forced = (max(float(g[2].max()) for g in groups) / (2.0 * groups[0][1]) if groups is not None
+              else table.wavenumber / (2.0 * math.pi))
+    return _Track(line, opposite, view, tuple(modes), float(np.max(line.frequencies)), forced,
+                  table.step_length)
+
+
 @dataclass(frozen=True)
 class _Run:
     """One train on its line: ``line`` the structure seen from its track, entry time [s]."""
@@ -214,41 +278,21 @@ class _Run:
     speed: float
     entry: float
     opposite: bool
-
-
-def _highest_frequency(line, speed: float) -> float:
-    """Fastest component [Hz]: the highest natural frequency or the fastest forcing ``k V / 2 pi``."""
-    from .moving_loads import shape_table
-
-    groups = _sine_groups(line)
-    if groups is not None:
-        forced = max(float(g[2].max()) for g in groups) * speed / (2.0 * groups[0][1])
-    else:
-        forced = shape_table(line).wavenumber * speed / (2.0 * math.pi)
-    return max(float(np.max(line.frequencies)), forced)
+    track: _Track
 
 
 def _general_history(run: _Run, padded, times):
     from .moving_loads import analysis_duration, response
 
-    base = _Mirrored(run.line) if run.opposite else run.line
     M = int(run.line.modes)
     q = np.zeros((times.size, M))
     qdd = np.zeros_like(q)
-    L = float(run.line.length)
-    sup = np.asarray(base.support_positions, float)
-    x = np.unique(np.concatenate([np.linspace(0.0, L, 2001), sup]))
-    x = x[(x > 0.0) & (x < L)]
-    phi = np.asarray(base.shapes(x), float)
     # the train's own window: the common one, or within 1e-9 of it when no axle was padded
-    grid = np.linspace(0.0, analysis_duration(base, padded, run.speed), times.size)
-    for i in range(M):
-        k = int(np.argmax(np.abs(phi[:, i])))
-        if abs(phi[k, i]) == 0.0:
-            continue
-        w, a = response(_OneMode(base, i), padded, run.speed, grid, float(x[k]))
-        q[:, i] = w / phi[k, i]
-        qdd[:, i] = a / phi[k, i]
+    grid = np.linspace(0.0, analysis_duration(run.track.view, padded, run.speed), times.size)
+    for i, one, x, phi in run.track.modes:
+        w, a = response(one, padded, run.speed, grid, x)
+        q[:, i] = w / phi
+        qdd[:, i] = a / phi
     return q, qdd
 
 
@@ -268,6 +312,10 @@ class TwoTrackHistory:
         Each train's own modal history on the same grid (first, second).
     structure : object
         The deck seen from the first train's line.
+    runs : tuple of _Run
+        Each train on its line (its entry time, speed and direction): the forcing at any instant.
+    rate : float
+        Fastest component [Hz] (the grid has ``samples_per_period`` samples per period of it).
     """
 
     time: np.ndarray
@@ -275,23 +323,75 @@ class TwoTrackHistory:
     qddot: np.ndarray
     parts: tuple
     structure: object
+    runs: tuple
+    rate: float
+
+    def forcing(self, t) -> np.ndarray:
+        """Modal force per unit modal mass of both trains at times ``t`` [s], ``(t.size, M)``."""
+        t = np.asarray(t, float).ravel()
+        f = np.zeros((t.size, int(self.structure.modes)))
+        for r in self.runs:
+            view = r.track.view
+            u = r.speed * (t[:, None] - r.entry) - np.asarray(r.train.positions, float)[None, :]
+            ti, k = np.nonzero((u >= 0.0) & (u <= float(r.line.length)))
+            if ti.size:
+                p = np.asarray(r.train.loads, float)[k, None] * np.asarray(view.shapes(u[ti, k]), float)
+                np.add.at(f, ti, p / np.asarray(r.line.modal_masses, float))
+        return f
+
+    def events(self) -> np.ndarray:
+        """Instants [s] inside the window when an axle of either train crosses a support."""
+        ev = []
+        for r in self.runs:
+            view = r.track.view
+            L = float(r.line.length)
+            sup = np.asarray(view.support_positions, float)
+            s = np.unique(np.concatenate([[0.0, L], sup[(sup > 0.0) & (sup < L)]]))
+            d = np.asarray(r.train.positions, float)
+            ev.append(r.entry + ((d[:, None] + s[None, :]) / r.speed).ravel())
+        ev = np.unique(np.concatenate(ev))
+        return ev[(ev > 0.0) & (ev < self.time[-1])]
+
+    def exact(self, t, derivative: int = 0) -> np.ndarray:
+        """The exact summed ``q`` (``derivative`` 0) or ``q''`` (2) at any times ``t`` [s] of the
+        window, ``(t.size, M)``: the local solution between the two samples around each
+        (:mod:`trainbridge.solvers.two_trains_peaks`)."""
+        from .two_trains_peaks import local_solution
+
+        t = np.asarray(t, float).ravel()
+        n = self.time.size - 1
+        j = np.unique(np.clip(np.searchsorted(self.time, t, side="right") - 1, 0, n - 1))
+        sol = local_solution(self.time, self.q, np.stack([j, j + 1], axis=1), self.forcing,
+                             self.events(), *self._oscillators(), 2.0 * math.pi * self.rate)
+        return sol.at(t, derivative)
+
+    def _oscillators(self):
+        return (np.asarray(self.structure.omegas, float), np.asarray(self.structure.dampings, float))
 
 
-def _runs(structure, first, second: SecondTrain | None, speed: float):
+def _tracks(structure, second: SecondTrain | None) -> tuple:
+    """The first train's track and the second's (on its line, in its direction)."""
     from ..structures.torsion import on_line
 
+    if second is None:
+        return (_track(structure, False),)
+    line2 = on_line(getattr(structure, "deck", structure), second.eccentricity, "train.second.eccentricity")
+    return _track(structure, False), _track(line2, second.direction == "opposite")
+
+
+def _runs(structure, first, second: SecondTrain | None, speed: float, tracks=None):
     V1 = check_positive("speeds", speed)
-    runs = [_Run(structure, first, V1, 0.0, False)]
+    tracks = tracks or _tracks(structure, second)
+    runs = [_Run(structure, first, V1, 0.0, False, tracks[0])]
     if second is not None:
-        line2 = on_line(getattr(structure, "deck", structure), second.eccentricity, "train.second.eccentricity")
         V2 = second.speed if second.speed is not None else V1
-        runs.append(_Run(line2, second.train, V2, second.offset / V2, second.direction == "opposite"))
+        runs.append(_Run(tracks[1].line, second.train, V2, second.offset / V2, tracks[1].opposite, tracks[1]))
     t0 = min(r.entry for r in runs)
-    return [_Run(r.line, r.train, r.speed, r.entry - t0, r.opposite) for r in runs]
+    return [_Run(r.line, r.train, r.speed, r.entry - t0, r.opposite, r.track) for r in runs]
 
 
 def history(structure, first, second: SecondTrain | None, speed: float,
-            samples_per_period: int = SAMPLES_PER_PERIOD) -> TwoTrackHistory:
+            samples_per_period: int = SAMPLES_PER_PERIOD, tracks=None) -> TwoTrackHistory:
     """Exact modal histories of the first train (on ``structure``'s line) and ``second`` at ``speed``.
 
     Parameters
@@ -305,15 +405,17 @@ def history(structure, first, second: SecondTrain | None, speed: float,
         The first train's speed [m/s].
     samples_per_period : int
         Time samples per period of the fastest component (module docstring).
+    tracks : optional
+        The trains' tracks prepared once for several speeds (:func:`sweep_rows`).
     """
-    if int(samples_per_period) < 4:
-        raise InputError("samples_per_period", "must be at least 4")
-    runs = _runs(structure, first, second, speed)
+    if int(samples_per_period) < MIN_SAMPLES_PER_PERIOD:
+        raise InputError("samples_per_period", f"must be at least {MIN_SAMPLES_PER_PERIOD}")
+    runs = _runs(structure, first, second, speed, tracks)
     L = float(structure.length)
     tail = 2.0 / float(structure.first_frequency)
     ends = [r.entry + (float(np.max(r.train.positions)) + L) / r.speed for r in runs]
     t_end = max(ends) + tail
-    f_hi = max(_highest_frequency(r.line, r.speed) for r in runs)
+    f_hi = max(r.track.frequency(r.speed) for r in runs)
     n = max(2, int(math.ceil(t_end * f_hi * int(samples_per_period))))
     times = np.linspace(0.0, t_end, n + 1)
     parts = []
@@ -323,29 +425,29 @@ def history(structure, first, second: SecondTrain | None, speed: float,
         parts.append(_general_history(r, padded, times))
     q = sum(p[0] for p in parts)
     qdd = sum(p[1] for p in parts)
-    return TwoTrackHistory(times, q, qdd, tuple(parts), structure)
+    return TwoTrackHistory(times, q, qdd, tuple(parts), structure, tuple(runs), f_hi)
 
 
 def maxima(h: TwoTrackHistory, options) -> dict:
     """Row fields of a history: ``max_displacement`` [m], ``max_acceleration`` [m/s^2] over the
     output points on the output line, ``max_twist`` [m over 3 m] on a deck with torsion, and the
-    positions of the maxima when there are several output points."""
-    from ..structures.torsion import twist_matrix
-    from .shapes import output_matrix, output_positions
+    positions of the maxima when there are several output points. Exact maxima: the samples and,
+    around every candidate peak, the exact solution between them
+    (:func:`~trainbridge.solvers.two_trains_peaks.exact_maxima`)."""
+    from .shapes import output_matrix, output_positions, twist_rows
+    from .two_trains_peaks import Output, exact_maxima
 
     phi, fr = output_matrix(h.structure, options), [float(p) for p in output_positions(options)]
-    w = np.abs(h.q @ phi.T)
-    a = np.abs(h.qddot @ phi.T)
-    out = {"max_displacement": float(w.max()), "max_acceleration": float(a.max())}
-    tw = twist_matrix(h.structure)
+    tw = twist_rows(h.structure)
+    outputs = [Output(phi, 0), Output(phi, 2)] + ([Output(tw, 0)] if tw.shape[0] else [])
+    found = exact_maxima(h.time, h.q, h.qddot, outputs, h.forcing, h.events(), *h._oscillators(),
+                         2.0 * math.pi * h.rate)
+    out = {"max_displacement": found[0][0], "max_acceleration": found[1][0]}
     if tw.shape[0]:
-        top = 0.0
-        for s in range(0, h.q.shape[0], _CHUNK):
-            top = max(top, float(np.abs(h.q[s:s + _CHUNK] @ tw.T).max()))
-        out["max_twist"] = top
+        out["max_twist"] = found[2][0]
     if len(fr) > 1:
-        out["max_displacement_position"] = fr[int(np.argmax(w.max(axis=0)))]
-        out["max_acceleration_position"] = fr[int(np.argmax(a.max(axis=0)))]
+        out["max_displacement_position"] = fr[found[0][1]]
+        out["max_acceleration_position"] = fr[found[1][1]]
     return out
 
 
@@ -407,9 +509,9 @@ def sweep_rows(structure, first, second: SecondTrain, speeds, options=None, prog
     on the deck; ``progress(done, total)`` after each speed.
 
     Same speed and direction on lines of the same shapes (:func:`one_load_path`): the exact maxima
-    of the travelling-loads solver for the axles of both trains, as for one train (every value
-    a value of the exact solution). Otherwise both modal histories summed on a common grid and
-    sampled (module docstring: at most ``1 - cos(pi / samples_per_period)`` low)."""
+    of the travelling-loads solver for the axles of both trains, as for one train. Otherwise both
+    modal histories summed on a common grid and their exact maxima between the samples
+    (:func:`maxima`). Every value a value of the exact solution (module docstring)."""
     from ..options import AnalysisOptions
     from ..rows import make_row
     from .moving_loads import sweep_rows as one_train_rows
@@ -420,8 +522,9 @@ def sweep_rows(structure, first, second: SecondTrain, speeds, options=None, prog
     if merged is not None:
         return one_train_rows(structure, merged, v, opts, progress)
     rows = []
+    tracks = _tracks(structure, second)
     for j, s in enumerate(v):
-        m = maxima(history(structure, first, second, float(s), samples_per_period), opts)
+        m = maxima(history(structure, first, second, float(s), samples_per_period, tracks), opts)
         rows.append(make_row(row_name(first, second), float(s), **m))
         if progress is not None:
             progress(j + 1, v.size)
@@ -442,17 +545,20 @@ def cost(structure, first, second: SecondTrain | None, speeds, options=None,
     bound and 6 samples per period of the highest mode: an upper bound for every mode), every
     axle of the train at every sub-step: work ``M x sub-steps x axles`` per train, as the history
     of travelling loads counts it; the output and twist rows read at every sample count 1/50 per
-    row and mode (measured about 10 ns against 0.5 us per mode, axle and step). Measured on a
-    25 m deck, 4 and 7 modes, HSLM-A1 + HSLM-A4: 5e6 to 7e6 of this work per second on a loaded
-    core, so the estimate errs on the side of refusing. Memory: the modal histories of both
-    trains and their sum (``6 n M`` floats), the outputs and one block of twist samples.
-    ``second`` None: the first train alone on the same grid rules.
+    row and mode (measured about 10 ns against 0.5 us per mode, axle and step); the exact peaks
+    between the samples (a few brackets per passage, :mod:`.two_trains_peaks`) are not counted
+    (measured 7 to 14 % of a passage, docs/benchmarks.md). Measured on a 25 m deck, 4 and 7 modes,
+    HSLM-A1 crossing HSLM-A4: 2.5e7 to 3.9e7 of this work per second on a loaded core, far above
+    the rate the work limit assumes, so the estimate errs on the side of refusing. Memory: the
+    modal histories of both trains and their sum (``6 n M`` floats), the outputs and the blocks
+    of rows read for the candidate peaks. ``second`` None: the first train alone on the same
+    grid rules.
     """
     from ..options import AnalysisOptions
-    from ..structures.torsion import twist_matrix
     from .cost import ROW_BYTES, Cost, frequency_field, name_drivers
     from .moving_loads import SAMPLES_PER_PERIOD as SWEEP_SPP
-    from .moving_loads import shape_table
+    from .shapes import twist_rows
+    from .two_trains_peaks import ROW_BLOCK
 
     opts = options or AnalysisOptions()
     v = np.atleast_1d(np.asarray(speeds, float))
@@ -465,33 +571,26 @@ def cost(structure, first, second: SecondTrain | None, speeds, options=None,
     L = float(structure.length)
     tail = 2.0 / float(structure.first_frequency)
     n_out = len(opts.positions) if opts.positions is not None else 1
-    n_tw = int(twist_matrix(structure).shape[0])
-
-    def line_data(line):
-        """(highest natural frequency [Hz], forced frequency per m/s [1/m], step length [m])"""
-        table = shape_table(line)
-        groups = _sine_groups(line)
-        per_speed = (max(float(g[2].max()) for g in groups) / (2.0 * groups[0][1]) if groups
-                     else table.wavenumber / (2.0 * math.pi))
-        return float(np.max(line.frequencies)), per_speed, table.step_length
+    n_tw = int(twist_rows(structure).shape[0])
+    block = min(ROW_BLOCK, max(n_out, n_tw))
 
     steps = work = transient = 0.0
     top = (0.0, 0.0, 0.0)  # (samples, rate, window) of the largest passage
-    data = None  # per train: its line's data (the same line at every speed)
+    tracks = _tracks(structure, second)
     for s in v:
-        runs = _runs(structure, first, second, float(s))
-        data = data or [line_data(r.line) for r in runs]
+        runs = _runs(structure, first, second, float(s), tracks)
         ends = [r.entry + (float(np.max(r.train.positions)) + L) / r.speed for r in runs]
         t_end = max(ends) + tail
-        f_hi = max(max(f, c * r.speed) for (f, c, _), r in zip(data, runs))
+        f_hi = max(r.track.frequency(r.speed) for r in runs)
         n = max(2, int(math.ceil(t_end * f_hi * int(samples_per_period))))
-        for (f, _, h_vl), r in zip(data, runs):
+        for r in runs:
+            h_vl, f = r.track.step_length, r.track.natural
             fine = max(8, int(math.ceil(t_end / min(h_vl / r.speed, 1.0 / (SWEEP_SPP * f)))))
             axles = int(np.asarray(r.train.positions).size) + 1  # + the window's zero-load axle
             work += M * n * max(1, -(-fine // n)) * axles
         work += n * M * (2 * n_out + n_tw) / 50.0
         steps += n
-        transient = max(transient, 8.0 * n * (6 * M + 2 * n_out + 1) + 8.0 * _CHUNK * n_tw)
+        transient = max(transient, 8.0 * n * (6 * M + 2 * n_out + 1 + 4 * block))
         if n > top[0]:
             top = (n, f_hi * int(samples_per_period), t_end, len(ends) > 1 and ends[1] > ends[0])
     c = Cost(steps, work, ROW_BYTES * v.size, transient, float(v.size), M)
