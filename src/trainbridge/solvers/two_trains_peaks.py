@@ -61,7 +61,7 @@ TERMS = 24
 """Terms of the Taylor series of the solution on a piece."""
 
 DENSE = 17
-"""Points per piece where the outputs are evaluated before the golden-section search."""
+"""Points per piece where the outputs are evaluated before Newton's iterations."""
 
 ROOT_TOLERANCE = 1e-10
 """Newton's iterations on the derivative stop at this step (fraction of the piece)."""
@@ -106,8 +106,6 @@ class LocalSolution:
         Start [s] and length [s] of each piece.
     coefficients : ndarray (P, M, TERMS)
         Taylor coefficients of ``q`` in ``s = (t - start) / length`` per piece and mode.
-    bracket : ndarray (P,)
-        Index of the bracket each piece belongs to.
     first : ndarray (B + 1,)
         Pieces ``first[b] .. first[b + 1] - 1`` make up bracket ``b``.
     """
@@ -115,7 +113,6 @@ class LocalSolution:
     start: np.ndarray
     length: np.ndarray
     coefficients: np.ndarray
-    bracket: np.ndarray
     first: np.ndarray
 
     def acceleration_coefficients(self) -> np.ndarray:
@@ -220,7 +217,7 @@ def local_solution(time, q, brackets, forcing, events, omegas, zetas, rate) -> L
             state[1, b] = (c * n).sum(axis=-1) / length[p, None]
     x = (q[brackets[:, 1]] - alpha[0]) / beta[0]
     bracket = np.repeat(np.arange(B), count)
-    return LocalSolution(start, length, fixed + x[bracket, :, None] * slope, bracket, first)
+    return LocalSolution(start, length, fixed + x[bracket, :, None] * slope, first)
 
 
 def polynomial_maxima(c: np.ndarray) -> np.ndarray:
