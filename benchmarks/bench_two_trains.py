@@ -25,7 +25,12 @@ positive): on the sine deck the closed form of the tests (``tests/_two_trains_cl
 sampled in levels to 20 000 per period near the peaks, at most 1.2e-8 low) for every
 ``--every``-th speed; on the three-span deck the exact rows at the densest grid of ``--spp``.
 
+``--random N`` instead: N random crossings (span 10-40 m, n0 3-12 Hz, zeta 0, 0.5 or 2 %, 1-3
+bending modes and half the time 1-2 torsion modes, two HSLM-A trains, either direction, speeds
+100-420 km/h, offsets within 50 m, 10 or 20 samples per period) against the closed form.
+
 Usage: ``python benchmarks/bench_two_trains.py [--case torsion three-span] [--spp 10 25 100]``
+or ``python benchmarks/bench_two_trains.py --random 24``
 """
 
 from __future__ import annotations
@@ -126,6 +131,35 @@ def run(name, kmh, spps, every, repeats):
         print(f"| {m} | {1e3 * cpu[m] / v.size:.1f} | {cpu[m] / base:.2f} | " + " | ".join(errs) + " |")
 
 
+def random_cases(count, seed=7):
+    """Rows of random crossings against the closed form (module docstring)."""
+    rng = np.random.default_rng(seed)
+    worst = 0.0
+    for j in range(count):
+        zeta = float(rng.choice([0.0, 0.005, 0.02]))
+        b = Bridge(span=rng.uniform(10, 40), mass_per_length=15000.0, frequency=rng.uniform(3, 12),
+                   damping=zeta, modes=int(rng.integers(1, 4)))
+        tors = rng.random() < 0.5
+        s = (TorsionalDeck(b, 1.46e10, 112500.0, int(rng.integers(1, 3)), torsion_damping=zeta).on_line(2.2)
+             if tors else b)
+        t1, t2 = (axle_train(f"hslm-a{rng.integers(1, 11)}") for _ in range(2))
+        direction, V = str(rng.choice(["same", "opposite"])), rng.uniform(100, 420) / 3.6
+        v2 = None if rng.random() < 0.5 else rng.uniform(100, 420) / 3.6
+        if direction == "same" and v2 is None:
+            v2 = 0.9 * V  # the same speed and direction would take the one-train solver
+        sec = tt.SecondTrain(t2, -2.2 if tors else 0.0, direction, rng.uniform(-50, 50), v2)
+        opts = AnalysisOptions(positions=(0.25, 0.5), output_eccentricity=-2.2 if tors else None)
+        spp = int(rng.choice([10, 20]))
+        m = tt.maxima(tt.history(s, t1, sec, V, spp), opts)
+        tw = twist_matrix(s)
+        ref = closed_form_maxima(s, t1, sec, V, output_matrix(s, opts), tw if tw.shape[0] else None)
+        err = {k: m[k] / r[0] - 1.0 for k, r in zip(KEYS, ref)}
+        worst = max(worst, max(abs(e) for e in err.values()))
+        print(f"{j:3d} {t1.name} x {t2.name} {direction:8s} {3.6 * V:5.0f} km/h spp {spp:3d} "
+              + " ".join(f"{k[4:]} {e:+.1e}" for k, e in err.items()))
+    print(f"largest |relative error| over {count} cases: {worst:.1e}; load {os.getloadavg()[0]:.2f}")
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--case", nargs="+", default=["torsion", "three-span"], choices=["torsion", "three-span"])
@@ -133,7 +167,11 @@ def main(argv=None):
     p.add_argument("--kmh", nargs="+", type=float, default=list(np.arange(150.0, 401.0, 10.0)))
     p.add_argument("--every", type=int, default=5, help="closed-form reference every this many speeds")
     p.add_argument("--repeats", type=int, default=3, help="sweeps per method, alternated")
+    p.add_argument("--random", type=int, default=0, help="only this many random cases against the closed form")
     a = p.parse_args(argv)
+    if a.random:
+        random_cases(a.random)
+        return
     for name in a.case:
         run(name, a.kmh, a.spp, a.every, a.repeats)
 

@@ -77,8 +77,14 @@ def closed_form_maxima(structure, first, second, speed, rows, twist=None,
     [m, m/s^2, m] by the closed form, sampled in levels ``(samples per period of the fastest
     component, nearness)``: the whole window at the first level, then at each next level the two
     steps around every sample within its nearness of the largest so far (32 per period is at most
-    (pi/32)^2/2 = 4.8e-3 of a component low, 640 1.2e-5; the last level, 20 000, 1.2e-8)."""
+    (pi/32)^2/2 = 4.8e-3 of a component low, 640 1.2e-5; the last level, 20 000, 1.2e-8), and at
+    every axle entry and exit (where the acceleration has corners)."""
     t_end, f_hi = _window(structure, first, second, speed)
+    L = float(structure.length)
+    events = np.concatenate([r.entry + np.concatenate([d, d + L]) / r.speed
+                             for r in _runs(structure, first, second, speed)
+                             for d in [np.asarray(r.train.positions, float)]])
+    events = events[(events > 0.0) & (events < t_end)]
     outputs = [(rows, 0), (rows, 1)] + ([(twist, 0)] if twist is not None else [])
     top = [np.zeros(np.asarray(r, float).shape[0]) for r, _ in outputs]
     t = np.linspace(0.0, t_end, math.ceil(t_end * f_hi * levels[0][0]) + 1)
@@ -87,6 +93,10 @@ def closed_form_maxima(structure, first, second, speed, rows, twist=None,
         ys = [np.abs((q, qdd)[k] @ np.asarray(r, float).T) for r, k in outputs]
         top = [np.maximum(m, y.max(axis=0)) for m, y in zip(top, ys)]
         if level + 1 == len(levels):
+            if events.size:
+                q, qdd, _ = closed_form_history(structure, first, second, speed, events)
+                ys = [np.abs((q, qdd)[k] @ np.asarray(r, float).T) for r, k in outputs]
+                top = [np.maximum(m, y.max(axis=0)) for m, y in zip(top, ys)]
             break
         h = 1.0 / (f_hi * spp)
         n = 2 * levels[level + 1][0] // spp + 1
