@@ -6,7 +6,8 @@ References, apart from the solver:
   scan sample near the largest (at most 1.2e-8 of a component low);
 * the one-train solver's own exact maxima, where both trains share one load path (same speed,
   same direction: the axles of both as one train), on a continuous deck and on elastic supports;
-* the grid's own samples, which the local solution must reproduce between its two ends.
+* the grid's own samples, which the local solution must reproduce between its two ends;
+* on a continuous deck, a DOP853 integration of the modal equations written in the tests.
 The rows must agree with the references within 2e-7 (the one-train tolerance of the general
 path, docs/benchmarks.md); the sampled rows of before (100 per period) could be 4.9e-4 low.
 """
@@ -178,3 +179,81 @@ def test_the_estimate_of_the_exact_path_is_one_trains_sweep():
     v = np.array([250.0, 300.0]) / 3.6
     c = tt.cost(b, first, second, v, AnalysisOptions())
     assert c.steps == ml_cost(b, merged, v, AnalysisOptions(), False).steps
+
+
+def _integrated_maxima(beam, trains, rows, t_end, f_hi):
+    """Maxima of ``|rows q|`` and ``|rows q''|`` from a DOP853 integration of the modal equations
+    written here (the beam's shapes, frequencies and masses; each axle ``(d, P)`` of a train
+    ``(axles, V, t0, forward)`` at ``u = V (t - t0) - d`` from its entry), restarted at every
+    support crossing; its dense output read at 200 samples per period, then at 40 000 around
+    every sample within 1e-3 of the largest, and at every restart."""
+    from scipy.integrate import solve_ivp
+
+    L = float(beam.length)
+    om, ze, mm = (np.asarray(a, float) for a in (beam.omegas, beam.dampings, beam.modal_masses))
+    n = om.size
+    sup = np.unique(np.concatenate([[0.0, L], np.asarray(beam.support_positions, float)]))
+
+    def force(t):
+        t = np.atleast_1d(t)
+        f = np.zeros((t.size, n))
+        for (d, p), V, t0, fwd in trains:
+            u = V * (t[:, None] - t0) - d[None, :]
+            on = (u >= 0.0) & (u <= L)
+            x = np.where(on, u if fwd else L - u, 0.0)
+            f += np.einsum("tk,tkm->tm", on * p[None, :], beam.shapes(x))
+        return f / mm
+
+    def rhs(t, y):
+        return np.concatenate([y[n:], force(t)[0] - 2 * ze * om * y[n:] - om**2 * y[:n]])
+
+    cuts = [t0 + (d[:, None] + (sup if fwd else L - sup)[None, :]).ravel() / V
+            for (d, _), V, t0, fwd in trains]
+    cuts = np.unique(np.concatenate(cuts + [np.array([0.0, t_end])]))
+    cuts = cuts[(cuts >= 0.0) & (cuts <= t_end)]
+    y = np.zeros(2 * n)
+    pieces = []
+    for a, b in zip(cuts[:-1], cuts[1:]):
+        sol = solve_ivp(rhs, (a, b), y, method="DOP853", rtol=1e-11, atol=1e-16, dense_output=True)
+        pieces.append((a, b, sol.sol))
+        y = sol.y[:, -1]
+
+    def outputs(t):
+        q = np.zeros((t.size, n))
+        qd = np.zeros_like(q)
+        for a, b, s in pieces:
+            sel = (t >= a) & (t <= b)
+            if sel.any():
+                ys = s(t[sel])
+                q[sel], qd[sel] = ys[:n].T, ys[n:].T
+        qdd = force(t) - 2 * ze * om * qd - om**2 * q
+        return np.abs(q @ rows.T).max(axis=1), np.abs(qdd @ rows.T).max(axis=1)
+
+    t = np.linspace(0.0, t_end, int(t_end * f_hi * 200) + 1)
+    h = t[1]
+    top = []
+    for k, y in enumerate(outputs(t)):
+        near = t[y >= (1.0 - 1e-3) * y.max()]
+        tf = np.unique(np.concatenate([np.linspace(max(c - h, 0.0), min(c + h, t_end), 401) for c in near]
+                                      + [cuts[1:-1]]))
+        top.append(max(float(y.max()), float(outputs(tf)[k].max())))
+    return top
+
+
+def test_crossing_on_a_continuous_deck_against_an_independent_integration():
+    """Opposite directions, other speeds, interior support: the path of any shapes against DOP853."""
+    beam = ContinuousBeam(spans=(12.0, 15.0), mass_per_length=15000.0, bending_stiffness=1.0e10,
+                          damping=0.01, modes=2)
+    a = AxleTrain("four", np.arange(4) * 18.7, np.full(4, 170e3))
+    b = AxleTrain("three", np.arange(3) * 15.0, np.full(3, 150e3))
+    V, V2, off = 200 / 3.6, 160 / 3.6, 6.0
+    opts = AnalysisOptions(positions=(0.3, 0.6))
+    row = tt.sweep_rows(beam, a, tt.SecondTrain(b, 0.0, "opposite", off, V2), [V], opts)[0]
+    L = beam.length
+    t_end = max((a.positions[-1] + L) / V, (off + b.positions[-1] + L) / V2) + 2.0 / beam.first_frequency
+    f_hi = max(float(beam.frequencies.max()), V / 12.0)  # the modes or the forcing of the short span
+    ref = _integrated_maxima(beam, [((a.positions, a.loads), V, 0.0, True),
+                                    ((b.positions, b.loads), V2, off / V2, False)],
+                             output_matrix(beam, opts), t_end, f_hi)
+    assert row["max_displacement"] == pytest.approx(ref[0], rel=TOL)
+    assert row["max_acceleration"] == pytest.approx(ref[1], rel=TOL)

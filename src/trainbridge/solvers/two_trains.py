@@ -59,8 +59,10 @@ travelling-loads recurrence, :data:`~trainbridge.solvers.moving_loads.FORCING_TO
 forcing), so the maxima are below the exact ones only by that error or a missed peak, as for
 one train (general path: measured at most 9e-7 below over whole envelopes,
 docs/benchmarks.md). Tested against the closed form of the sine modes written in the tests
-(within 2e-7; measured 1e-11 to 1e-9), against the one-train solver where both apply (within
-2e-7; measured 5e-8) and against the grid, which the local solution reproduces between the ends
+(within 2e-7; measured 1e-11 to 1e-9; 40 random crossings within 8.2e-9,
+``benchmarks/bench_two_trains.py --random``), against a DOP853 integration of a crossing on a
+continuous deck (within 2e-7; measured 5e-11), against the one-train solver where both apply
+(within 2e-7; measured 5e-8) and against the grid, which the local solution reproduces between the ends
 of a bracket to 1e-9; the maxima do not change with the grid's density (10, 20 and 100 samples
 per period agree within 1e-10). The sampled rows of before (100 samples per period) were up to
 4.9e-4 low.
