@@ -124,7 +124,8 @@ def twist_verification(structure, rows, trains, line_speed: float, phi: float, p
                               "the other track applies the opposite torque"),
         "sampling": ("the twist of every passage of the envelope, its maximum located on the exact "
                      "solution" if from_rows else
-                     f"passages sampled {two_tracks.SAMPLES_PER_PERIOD} times per period of the "
-                     "fastest component: at most 1 - cos(pi/100) = 4.9e-4 of a component low"),
+                     "the twist of the governing passages, its maximum located on the exact solution "
+                     f"between samples {two_tracks.SAMPLES_PER_PERIOD} times per period of the "
+                     "fastest component"),
     }
     return check, info
