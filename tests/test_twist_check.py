@@ -172,11 +172,10 @@ def test_check_reports_the_twist_against_the_limit(checked):
         from trainbridge.trains.library import axle_train
 
         h = tt.history(b, axle_train(p["train"]), None, p["speed_kmh"] / 3.6)
-        sampled = tt.maxima(h, AnalysisOptions())["max_twist"]
-        # the check reads the envelope's own passage (maximum located on the exact solution);
-        # the history here is sampled 100 times per period: at most 1 - cos(pi/100) low
-        assert sampled <= p["max_twist"] * (1 + 1e-9)
-        assert sampled >= p["max_twist"] * (1 - 4.9e-4)
+        located = tt.maxima(h, AnalysisOptions())["max_twist"]
+        # the check reads the envelope's own passage; the two-track solver locates its maximum on
+        # the exact solution between samples too: the same value to the solvers' tolerances
+        assert located == pytest.approx(p["max_twist"], rel=1e-7)
     entry = next(c for c in checked.to_dict()["checks"] if c["name"] == "deck_twist")
     assert set(entry) == {"name", "value", "limit", "pass", "clause"}
     html = render_report(checked)
