@@ -8,13 +8,18 @@ directory (nothing compiled), runs the workloads of
 ``build_support/kernel_workloads.py`` one after the other (the issue-21
 commands and the interaction models) and records every numba compilation
 through numba's event API (``numba:compile``): which function, which type
-signature, inclusive and exclusive seconds (a kernel that calls another
-kernel compiles the callee inside its own compilation). Printed:
+signature, inclusive and exclusive seconds, wall and CPU of the compiling
+thread (a kernel that calls another kernel compiles the callee inside its own
+compilation; numba compiles on one thread under one lock, so the CPU seconds
+are the compile's own, the wall seconds include the machine's load). Printed:
 
-1. per workload: wall time, seconds spent compiling, new specialisations;
+1. per workload: wall time, seconds spent compiling (wall, CPU), new specialisations;
 2. per function: module, number of signatures, serial/parallel twin
-   (``parallel=True``), source lines, exclusive compile seconds;
-3. the sum, and the share of the ten largest functions.
+   (``parallel=True``), source lines, exclusive compile seconds (wall, CPU);
+3. the sums, and the share of the ten largest functions.
+
+``--src DIR`` times the package under ``DIR/src`` instead of this checkout's (a copy
+of another commit, for before/after tables).
 """
 
 from __future__ import annotations
@@ -42,13 +47,15 @@ def _child(names: list[str]) -> None:
 
     class Recorder(ev.Listener):
         def on_start(self, event):
-            stack.append([time.perf_counter(), 0.0])
+            stack.append([time.perf_counter(), 0.0, time.thread_time(), 0.0])
 
         def on_end(self, event):
-            t0, child = stack.pop()
+            t0, child, c0, cchild = stack.pop()
             total = time.perf_counter() - t0
+            cpu = time.thread_time() - c0
             if stack:
                 stack[-1][1] += total
+                stack[-1][3] += cpu
             disp = event.data["dispatcher"]
             f = disp.py_func
             try:
@@ -62,6 +69,7 @@ def _child(names: list[str]) -> None:
                 "lines": lines,
                 "inclusive": total,
                 "exclusive": total - child,
+                "cpu": cpu - cchild,
                 "workload": current[0],
             })
 
@@ -73,7 +81,9 @@ def _child(names: list[str]) -> None:
         t0 = time.perf_counter()
         status = kw.run(n)
         walls[n] = (time.perf_counter() - t0, status)
-    print(json.dumps({"records": records, "walls": walls}))
+    import trainbridge
+
+    print(json.dumps({"records": records, "walls": walls, "package": trainbridge.__file__}))
     sys.stdout.flush()
     os._exit(0)
 
@@ -82,9 +92,12 @@ def main(argv: list[str]) -> int:
     sys.path.insert(0, str(ROOT / "build_support"))
     import kernel_workloads as kw
 
+    src = ROOT
+    if argv[:1] == ["--src"]:
+        src, argv = Path(argv[1]).resolve(), argv[2:]
     names = argv or kw.WORKLOADS
     with tempfile.TemporaryDirectory() as cache:
-        env = dict(os.environ, NUMBA_CACHE_DIR=cache, PYTHONPATH=str(ROOT / "src"))
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache, PYTHONPATH=str(src / "src"))
         load0 = os.getloadavg()[0]
         t0 = time.perf_counter()
         out = subprocess.run([sys.executable, __file__, "--child", *names], env=env,
@@ -97,26 +110,30 @@ def main(argv: list[str]) -> int:
     recs, walls = data["records"], data["walls"]
     print(f"# cold compile, numba cache empty; load {load0:.1f} -> {os.getloadavg()[0]:.1f} "
           f"(uptime 1-min), {os.cpu_count()} cores; whole child {wall:.1f} s\n")
-    print("| workload | wall [s] | compiling [s] | new specialisations |")
-    print("|---|---:|---:|---:|")
+    print(f"package: {data['package']}\n")
+    print("| workload | wall [s] | compiling, wall [s] | compiling, CPU [s] | new specialisations |")
+    print("|---|---:|---:|---:|---:|")
     for n in names:
         mine = [r for r in recs if r["workload"] == n]
-        print(f"| {n} | {walls[n][0]:.1f} | {sum(r['exclusive'] for r in mine):.1f} | {len(mine)} |")
+        print(f"| {n} | {walls[n][0]:.1f} | {sum(r['exclusive'] for r in mine):.1f} | "
+              f"{sum(r['cpu'] for r in mine):.1f} | {len(mine)} |")
     by = {}
     for r in recs:
-        e = by.setdefault(r["function"], {"sigs": 0, "s": 0.0, "parallel": r["parallel"],
+        e = by.setdefault(r["function"], {"sigs": 0, "s": 0.0, "cpu": 0.0, "parallel": r["parallel"],
                                           "lines": r["lines"], "first": r["workload"]})
         e["sigs"] += 1
         e["s"] += r["exclusive"]
+        e["cpu"] += r["cpu"]
     total = sum(e["s"] for e in by.values())
-    print("\n| function | signatures | parallel | lines | compile [s] | first needed by |")
-    print("|---|---:|:-:|---:|---:|---|")
-    for f, e in sorted(by.items(), key=lambda kv: -kv[1]["s"]):
+    cpu = sum(e["cpu"] for e in by.values())
+    print("\n| function | signatures | parallel | lines | compile, wall [s] | compile, CPU [s] | first needed by |")
+    print("|---|---:|:-:|---:|---:|---:|---|")
+    for f, e in sorted(by.items(), key=lambda kv: -kv[1]["cpu"]):
         print(f"| {f} | {e['sigs']} | {'yes' if e['parallel'] else ''} | {e['lines']} | "
-              f"{e['s']:.2f} | {e['first']} |")
-    top = sum(sorted((e["s"] for e in by.values()), reverse=True)[:10])
-    print(f"\n{len(by)} functions, {len(recs)} specialisations, {total:.1f} s compiling in all; "
-          f"the ten largest {top:.1f} s ({100 * top / max(total, 1e-9):.0f} %)")
+              f"{e['s']:.2f} | {e['cpu']:.2f} | {e['first']} |")
+    top = sum(sorted((e["cpu"] for e in by.values()), reverse=True)[:10])
+    print(f"\n{len(by)} functions, {len(recs)} specialisations, {total:.1f} s compiling in all "
+          f"({cpu:.1f} s of CPU); the ten largest {top:.1f} s of CPU ({100 * top / max(cpu, 1e-9):.0f} %)")
     multi = {f: e["sigs"] for f, e in by.items() if e["sigs"] > 1}
     if multi:
         print("more than one signature:", ", ".join(f"{f} ({n})" for f, n in sorted(multi.items())))

@@ -117,13 +117,28 @@ def old_general_kernels(commit=OLD_GENERAL_COMMIT):
     return _kernels_from_git(commit, "_general_load_kernels", cache=False)
 
 
+def general_kernel_sweep(kernels, speeds, positions, loads, omegas, zetas, R, n_out, *rest):
+    """The general path's sweep on one thread with the arguments of ``general_sweep_serial``
+    (``..., *table arrays, tail, mode_steps, f_free, spp, out``): that kernel in a commit that has
+    it, else the train's table and one passage kernel per speed (as ``moving_loads`` calls them)."""
+    if hasattr(kernels, "general_sweep_serial"):
+        return kernels.general_sweep_serial(speeds, positions, loads, omegas, zetas, R, n_out, *rest)
+    *arrays, tail, mode_steps, _f_free, spp, out = rest
+    tr = kernels.train_table(positions, loads, *arrays)
+    extent = positions[-1] + arrays[1][-1]  # the last axle's distance plus the structure's length
+    for i, V in enumerate(speeds.tolist()):
+        kernels.general_passage_maxima(V, omegas, zetas, R, n_out, *tr, extent / V + tail, mode_steps,
+                                       spp, out[i])
+
+
 def general_sweep_with(kernels, structure, train, speeds):
     """``sweep_maxima`` of the general path run by the kernel module ``kernels`` (max |w|, |w''|)."""
     rows = ml._output_shape(structure, None)[None, :]
     keep = ml._active(rows)
     table = ml.shape_table(structure, keep)
     arrays, step = table.arrays(), table.mode_steps
-    if "tab_ddphi" not in inspect.signature(kernels.general_sweep_serial.py_func).parameters:
+    old_sweep = getattr(kernels, "general_sweep_serial", None)
+    if old_sweep is not None and "tab_ddphi" not in inspect.signature(old_sweep.py_func).parameters:
         # a kernel of cubic Hermite forcing: its own table (values and slopes, k dx = 0.02) and step
         saved, ml.TABLE_RESOLUTION = ml.TABLE_RESOLUTION, 0.02
         try:
@@ -133,8 +148,8 @@ def general_sweep_with(kernels, structure, train, speeds):
         arrays, step = table.arrays()[:7], (384.0 * ml.FORCING_TOLERANCE) ** 0.25 / table.wavenumber
     omegas = np.ascontiguousarray(np.asarray(structure.omegas, float)[keep])
     out = np.zeros((speeds.size, 5))
-    kernels.general_sweep_serial(
-        np.ascontiguousarray(speeds, float), np.ascontiguousarray(train.positions, float),
+    general_kernel_sweep(
+        kernels, np.ascontiguousarray(speeds, float), np.ascontiguousarray(train.positions, float),
         np.ascontiguousarray(train.loads, float), omegas,
         np.ascontiguousarray(np.asarray(structure.dampings, float)[keep]),
         np.ascontiguousarray(rows[:, keep]), 1, *arrays, 2.0 / structure.first_frequency,
@@ -294,10 +309,29 @@ def cost_in_modes(old, one_pass, old_general=None, every=10.0, prev_general=None
     numba.set_num_threads(available)
 
 
+class _SineEntry:
+    """A sine kernel module of an earlier commit seen through the entry ``sine_passages`` that
+    ``moving_loads`` calls now (its serial sweep on the chunk of speeds)."""
+
+    def __init__(self, mod):
+        self._mod = mod
+
+    def __getattr__(self, name):
+        return getattr(self._mod, name)
+
+    def sine_passages(self, speeds, first, stop, *args):
+        *rest, out = args
+        self._mod.sine_sweep_serial(speeds[first:stop], *rest, out[first:stop])
+
+
+def _sine_entry(mod):
+    return mod if hasattr(mod, "sine_passages") else _SineEntry(mod)
+
+
 def kernel_sweep(mod, structure, train, speeds, rows=None, twist=None):
     """Passage maxima through the sine kernels of module ``mod`` (a version compiled from git)."""
     saved = ml._get_kernels
-    ml._get_kernels = lambda: mod
+    ml._get_kernels = lambda: _sine_entry(mod)
     try:
         if rows is None:
             rows = structure.shapes(np.array([0.5 * structure.length]))
@@ -373,7 +407,7 @@ def torsion(one_pass, before=None):
     if before is not None:
         def three(kern, tw):
             saved = ml._get_kernels
-            ml._get_kernels = lambda: kern
+            ml._get_kernels = lambda: _sine_entry(kern)
             try:
                 return np.array([ml.sweep_outputs(deck, tr, v, rows, tw)[:, :3] for tr in trains])
             finally:
@@ -392,7 +426,6 @@ def threads():
     print(f"\n## threads (wall time of one sweep call, best of 5; {numba.get_num_threads()} threads available)")
     print("| modes | speeds | one thread | all threads | as chosen | chosen/one |")
     print("|---|---|---|---|---|---|")
-    k = ml._get_kernels()
     tr = hslm_a(1)
     for M in (1, 3, 10):
         b = fig1(M)
@@ -406,7 +439,9 @@ def threads():
                     1 / b.modal_masses[keep], b.omegas[keep], b.dampings[keep],
                     np.ascontiguousarray(phi[keep][None, :]), 1, 1 / 3, 6, out)
             res = []
-            for f in (k.sine_sweep_serial, k.sine_sweep_parallel, lambda *_: ml.sweep_maxima(b, tr, v)):
+            n_threads = numba.get_num_threads()
+            for f in (lambda *a: ml._sine_sweep(*a, 1), lambda *a: ml._sine_sweep(*a, n_threads),
+                      lambda *_: ml.sweep_maxima(b, tr, v)):
                 f(*args)
                 best = math.inf
                 for _ in range(5):
@@ -447,7 +482,7 @@ def any_structure():
 def _sweep_through(sine, general, structure, train, speeds, rows, twist):
     """``sweep_outputs`` with the kernel modules ``sine`` and ``general`` in place of the library's."""
     saved = ml._get_kernels, ml._get_general_kernels
-    ml._get_kernels, ml._get_general_kernels = (lambda: sine), (lambda: general)
+    ml._get_kernels, ml._get_general_kernels = (lambda: _sine_entry(sine)), (lambda: general)
     try:
         return ml.sweep_outputs(structure, train, speeds, rows, twist)
     finally:

@@ -41,7 +41,7 @@ from trainbridge.trains.library import hslm_a
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from bench_moving_loads import _kernels_from_git  # noqa: E402 (found through the sys.path line above)
+from bench_moving_loads import _kernels_from_git, general_kernel_sweep  # noqa: E402 (found through the sys.path line above)
 
 SPAN = 24.0
 MASS = 15000.0
@@ -69,8 +69,8 @@ def sweep_with(kernels, deck, train, speeds, x_out):
     table = ml.shape_table(deck, keep)
     omegas = np.ascontiguousarray(np.asarray(deck.omegas, float)[keep])
     out = np.zeros((speeds.size, 5))
-    kernels.general_sweep_serial(
-        np.ascontiguousarray(speeds, float), np.ascontiguousarray(train.positions, float),
+    general_kernel_sweep(
+        kernels, np.ascontiguousarray(speeds, float), np.ascontiguousarray(train.positions, float),
         np.ascontiguousarray(train.loads, float), omegas,
         np.ascontiguousarray(np.asarray(deck.dampings, float)[keep]),
         np.ascontiguousarray(rows[:, keep]), rows.shape[0], *table.arrays(), 2.0 / deck.first_frequency,

@@ -356,12 +356,12 @@ def test_interval_bound_holds_over_the_exact_solution_inside_the_interval():
             QA = np.zeros((taus.size, M))
             for j, tau in enumerate(taus):
                 for i in range(M):
-                    q, qd, f, _, _ = k._poly_state(q0, qd0, w, z, wd, cf, pp, tau, np.zeros((M, 4)), 2, i)
+                    q, qd, f, _, _ = k._poly_state(q0[i], qd0[i], w, z, wd, cf, pp, tau, np.zeros((M, 4)), 2, i)
                     Q[j, i], QA[j, i] = q, f - 2 * z[i] * w[i] * qd - w[i] ** 2 * q
             # the end derivatives the kernel forms (q''' and q'''' from the ODE)
             A1[:, 0], A1[:, 2] = Q[-1], QA[-1]
             for i in range(M):
-                _, qd, _, fd, _ = k._poly_state(q0, qd0, w, z, wd, cf, pp, h, np.zeros((M, 4)), 2, i)
+                _, qd, _, fd, _ = k._poly_state(q0[i], qd0[i], w, z, wd, cf, pp, h, np.zeros((M, 4)), 2, i)
                 A1[i, 1] = qd
                 A1[i, 3] = fd - 2 * z[i] * w[i] * QA[-1, i] - w[i] ** 2 * qd
             bnd = np.zeros(3)
@@ -428,7 +428,6 @@ def test_per_mode_forcing_step_converges_to_the_closed_form_as_the_step_falls():
     of its own forcing step inside mode 1's grid: scaling every mode's forcing step by 2.5, 1.6
     and 1 (forcing bound (k V h)^6 / 46080: 244, 17 and 1 times 1e-7), the maxima approach the
     closed-form recurrence of the sine path, to within 5e-6 at the default step."""
-    k = ml._get_general_kernels()
     b = Bridge(span=25.0, mass_per_length=22000.0, frequency=6.0, damping=0.01, modes=3)
     g = SineShapes(b)
     v = np.array([300.0, 360.0, 420.0]) / 3.6
@@ -444,11 +443,10 @@ def test_per_mode_forcing_step_converges_to_the_closed_form_as_the_step_falls():
             tr = hslm_a(n)
             d, a = ml.sweep_maxima(b, tr, v)
             out = np.zeros((v.size, 5))
-            k.general_sweep_serial(v, tr.positions.astype(float), tr.loads.astype(float),
-                                   g.omegas[keep].copy(), g.dampings[keep].copy(),
-                                   np.ascontiguousarray(rows[:, keep]), 1, *table.arrays(),
-                                   2.0 / g.first_frequency, scale * table.mode_steps,
-                                   float(f.max()), 6, out)
+            ml._general_sweep(v, tr.positions.astype(float), tr.loads.astype(float),
+                              g.omegas[keep].copy(), g.dampings[keep].copy(),
+                              np.ascontiguousarray(rows[:, keep]), 1, table, 2.0 / g.first_frequency,
+                              scale * table.mode_steps, 6, out, 1)
             worst = max(worst, np.abs(out[:, 0] / d - 1).max(), np.abs(out[:, 1] / a - 1).max())
         errors.append(worst)
     assert errors[-1] < 5e-6, errors

@@ -1,7 +1,7 @@
 """The one place where the numerical kernels are handed to numba.
 
 Every kernel module imports its decorators from here
-(``from ._compile import njit, prange``) instead of from numba, so that
+(``from ._compile import njit``) instead of from numba, so that
 
 * the private numba option ``_nrt=False`` (compile without numba's reference
   counted runtime: smaller, faster code for kernels that allocate no arrays)
@@ -12,7 +12,12 @@ Every kernel module imports its decorators from here
   otherwise;
 * the time spent compiling is counted (:func:`compile_seconds`) and the start
   of a compilation can be announced (:func:`on_compile_start`): progress bars
-  leave it out of their ETA and say once that code is being compiled.
+  leave it out of their ETA and say once that code is being compiled;
+* sweeps run one kernel that releases the GIL (``nogil=True``) per speed on
+  Python threads (:func:`in_threads`) instead of a ``parallel=True`` twin of
+  it: numba compiles (and LLVM optimises) every kernel a compiled caller calls
+  once more inside that caller, so a parallel sweep around a passage kernel
+  compiled the whole passage a second time.
 
 numba is imported here, so importing this module loads numba; the package
 imports kernel modules lazily (``import trainbridge`` does not load numba).
@@ -20,16 +25,16 @@ imports kernel modules lazily (``import trainbridge`` does not load numba).
 
 from __future__ import annotations
 
+import itertools
 import threading
 import time
 
 import numba
-from numba import prange
 from numba.core import event as _event
 
 __all__ = [
-    "njit", "prange", "nrt_option_accepted", "compile_seconds", "on_compile_start",
-    "cold_compile_estimate",
+    "njit", "nrt_option_accepted", "compile_seconds", "on_compile_start",
+    "cold_compile_estimate", "in_threads",
 ]
 
 
@@ -52,7 +57,7 @@ def njit(*args, **options):
     """``numba.njit`` with ``cache=True`` by default and the private options guarded.
 
     Used exactly like ``numba.njit``: bare (``@njit``), with options
-    (``@njit(parallel=True)``) or with signatures. A private option the
+    (``@njit(nogil=True)``) or with signatures. A private option the
     installed numba does not accept is dropped (plain compilation).
     """
     options.setdefault("cache", True)
@@ -125,3 +130,34 @@ def cold_compile_estimate(py_func=None) -> float:
     """About how long a first compilation of the kernels of ``py_func``'s module takes [s]."""
     module = getattr(py_func, "__module__", "") or ""
     return _COLD_SECONDS.get(module.rsplit(".", 1)[-1], 30.0)
+
+
+def in_threads(one, total: int, workers: int) -> None:
+    """``one(i)`` for every ``i < total`` on ``workers`` threads, the calling one included.
+
+    ``one`` calls a kernel compiled with ``nogil=True``, so the threads compute at the same
+    time. Each thread takes the next index as it finishes one (passages differ in cost); the
+    first exception raised by ``one`` is raised here once every thread has stopped."""
+    if workers <= 1 or total <= 1:
+        for i in range(total):
+            one(i)
+        return
+    from concurrent.futures import ThreadPoolExecutor
+
+    ids = itertools.count()  # next() is atomic under the GIL: each index is taken once
+
+    def work():
+        for i in ids:
+            if i >= total:
+                return
+            one(i)
+
+    with ThreadPoolExecutor(min(workers, total) - 1) as pool:
+        others = [pool.submit(work) for _ in range(min(workers, total) - 1)]
+        try:
+            work()
+        finally:
+            errors = [f.exception() for f in others]
+    for e in errors:
+        if e is not None:
+            raise e

@@ -25,6 +25,9 @@ summing them at every step was nine tenths of a passage of 16 modes on eight spa
 Speed: the loops are compiled without reference counting (an array handed to a compiled helper
 otherwise costs two atomic reference-count operations, which were a third of a passage); the
 interpolation basis is written out once per cell read (:func:`_add_cell`).
+A sweep builds the train's table once (:func:`train_table`) and calls
+:func:`general_passage_maxima` once per speed; it releases the GIL, so the speeds run on Python
+threads from the one compiled body.
 """
 
 from __future__ import annotations
@@ -33,11 +36,12 @@ import math
 
 import numpy as np
 
-from ._compile import njit, prange
+from ._compile import njit
 from ._kernel_blocks import (
     MARGIN,
     NEWTON,
     STORE,
+    ZERO,
     compose_transitions,
     damped_frequencies,
     fill_transitions,
@@ -46,7 +50,6 @@ from ._kernel_blocks import (
     hermite_extrema,
     newton_take,
     prune,
-    serial_and_parallel,
 )
 
 _SHORT = 0.1
@@ -65,6 +68,9 @@ _NC = 6
 """Coefficients of the forcing polynomial in time (quintic)."""
 _CW = 2 + 2 * _NC
 """Per mode in a stored candidate: q0, qd0, the forcing's and the particular part's coefficients."""
+_AT_START, _GIVEN, _COMPUTE = np.int64(0), np.int64(1), np.int64(2)
+"""The free transition of :func:`_poly_state`: none (``tau = 0``), given, computed there
+(``int64`` scalars, not literals: one compilation, see :data:`_kernel_blocks.ZERO`)."""
 _TRAIN_CELLS = 2.0
 """A cell of the train's forcing table is at most this many cells of the shape table (``k dx``
 0.1 against 0.05: quintic Hermite error ``(k dx)^6 / 46080 = 2e-11`` of the forcing)."""
@@ -214,7 +220,7 @@ def train_table(positions, loads, seg_a, seg_b, seg_dx, seg_n, seg_off, tab_phi,
     tr_df = np.zeros((nodes, M))
     tr_ddf = np.zeros((nodes, M))
     F = np.zeros((3, M))
-    first = 0
+    first = ZERO  # (an int64 from the start: one compilation of _forcing)
     for p in range(npc):
         xm = 0.5 * (tr_x[p] + tr_x[p + 1])
         for c in range(tr_n[p] + 1):
@@ -269,12 +275,12 @@ def _forcing_ends(at_event, t0, t1, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_d
     end is evaluated."""
     tm = 0.5 * (t0 + t1)
     if at_event:
-        _table_forcing(t0, tm, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, 0, F0)
+        _table_forcing(t0, tm, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, ZERO, F0)
     else:
         for j in range(3):
             for i in range(F0.shape[1]):
                 F0[j, i] = F1[j, i]
-    _table_forcing(t1, tm, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, 0, F1)
+    _table_forcing(t1, tm, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, ZERO, F1)
 
 
 @njit(cache=True, _nrt=False)
@@ -369,7 +375,8 @@ def _free(q0, qd0, w, z, wd, p0, p1, p2, p3, p4, p5, e11, e12, e21, e22, tau):
 
 @njit(cache=True, _nrt=False)
 def _poly_state(q0, qd0, w, z, wd, cf, pp, tau, E, how, i):
-    """Exact ``(q, qd, f, f', f'')`` of mode ``i`` at ``tau`` into the interval.
+    """Exact ``(q, qd, f, f', f'')`` of mode ``i`` at ``tau`` into the interval from its start
+    ``(q0, qd0)`` (scalars).
 
     ``how``: 0 at ``tau = 0``; 1 with the free transition ``(p11, p12, p21, p22)``
     over ``tau`` given in ``E[i]``; 2 computes it here. Below ``w tau <`` :data:`_SHORT` the
@@ -379,15 +386,15 @@ def _poly_state(q0, qd0, w, z, wd, cf, pp, tau, E, how, i):
     fd = c1 + tau * (2.0 * c2 + tau * (3.0 * c3 + tau * (4.0 * c4 + tau * 5.0 * c5)))
     fdd = 2.0 * c2 + tau * (6.0 * c3 + tau * (12.0 * c4 + tau * 20.0 * c5))
     if w[i] * tau < _SHORT:
-        q, qd = _taylor_state(q0[i], qd0[i], w[i], z[i], c0, c1, c2, c3, c4, c5, tau)
+        q, qd = _taylor_state(q0, qd0, w[i], z[i], c0, c1, c2, c3, c4, c5, tau)
         return q, qd, f, fd, fdd
-    if how == 0:
+    if how == _AT_START:
         e11, e12, e21, e22 = 1.0, 0.0, 0.0, 1.0
-    elif how == 1:
+    elif how == _GIVEN:
         e11, e12, e21, e22 = E[i, 0], E[i, 1], E[i, 2], E[i, 3]
     else:
         e11, e12, e21, e22 = free_transition(w[i], z[i], wd[i], tau)
-    q, qd = _free(q0[i], qd0[i], w[i], z[i], wd[i], pp[i, 0], pp[i, 1], pp[i, 2], pp[i, 3],
+    q, qd = _free(q0, qd0, w[i], z[i], wd[i], pp[i, 0], pp[i, 1], pp[i, 2], pp[i, 3],
                   pp[i, 4], pp[i, 5], e11, e12, e21, e22, tau)
     return q, qd, f, fd, fdd
 
@@ -481,10 +488,10 @@ def _advance(at_event, tc, t1, how, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_d
     as in :func:`_poly_state`. The state ``q, qd`` is left at the start."""
     h = t1 - tc
     _forcing_ends(at_event, tc, t1, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, F0, F1)
-    _poly_coefficients(h, F0, F1, w, z, cf, pp, 0)
+    _poly_coefficients(h, F0, F1, w, z, cf, pp, ZERO)
     for i in range(w.size):
         _derivatives(q[i], qd[i], F0[0, i], F0[1, i], F0[2, i], w, z, A0, i)
-        qq, qv, _, _, _ = _poly_state(q, qd, w, z, wd, cf, pp, h, Eu, how, i)
+        qq, qv, _, _, _ = _poly_state(q[i], qd[i], w, z, wd, cf, pp, h, Eu, how, i)
         _derivatives(qq, qv, F1[0, i], F1[1, i], F1[2, i], w, z, A1, i)
     _rows_obs(R, A0, pv)
     _rows_obs(R, A1, ob)
@@ -567,7 +574,7 @@ def _grid_pass(speed, w, z, wd, R, n_out, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df
     M = w.size
     dt = t_end / n_steps
     tiny = 1e-9 * dt
-    nst = 0
+    nst = ZERO  # (int64 from the start: one compilation of the kernels it is passed to)
     ie = 0
     tc = 0.0
     for j in range(n_steps):
@@ -583,7 +590,7 @@ def _grid_pass(speed, w, z, wd, R, n_out, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df
             if ie < ev.size and ev[ie] < t1g - tiny:
                 t1 = ev[ie]
             h = t1 - tc
-            how = 1 if abs(h - dt) <= 1e-9 * dt else 2
+            how = _GIVEN if abs(h - dt) <= 1e-9 * dt else _COMPUTE
             _advance(at_event, tc, t1, how, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf,
                      w, z, wd, Eu, R, q, qd, F0, F1, cf, pp, A0, A1, pv, ob)
             nst = _candidates(h, pv, ob, n_out, R, mx, hm, arg, S, nst, q, qd, cf, pp, 0.0, h,
@@ -704,7 +711,7 @@ def _high_modes(tc, h, ns, how, Es, i0, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, 
             amp[i, 0] = max(amp[i, 0], a0)
             amp[i, 1] = max(amp[i, 1], a2)
         for i in range(i0, M):
-            qq, qv, _, _, _ = _poly_state(A1[:, 0], A1[:, 1], w, z, wd, cfs, pps, hs, Es, how, i)
+            qq, qv, _, _, _ = _poly_state(A1[i, 0], A1[i, 1], w, z, wd, cfs, pps, hs, Es, how, i)
             A1[i, 0] = qq
             A1[i, 1] = qv
         for j in range(3):
@@ -778,16 +785,16 @@ def _refine(t0, t1, q0, qd0, h_f, h_s, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, t
     npc = max(1, int(math.ceil(h / h_s - 1e-9)))
     hp = h / npc
     tm = 0.5 * (t0 + t1)
-    _table_forcing(t0, tm, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, 0, F1)
+    _table_forcing(t0, tm, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, ZERO, F1)
     for pc in range(npc):
         ta = t0 + pc * hp
         tb = t1 if pc == npc - 1 else t0 + (pc + 1) * hp
         for j in range(3):
             for i in range(M):
                 F0[j, i] = F1[j, i]
-        _table_forcing(tb, tm, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, 0, F1)
+        _table_forcing(tb, tm, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf, ZERO, F1)
         hpc = tb - ta
-        _poly_coefficients(hpc, F0, F1, w, z, cf, pp, 0)
+        _poly_coefficients(hpc, F0, F1, w, z, cf, pp, ZERO)
         for i in range(M):
             _derivatives(q0[i], qd0[i], F0[0, i], F0[1, i], F0[2, i], w, z, A0, i)
         _rows_obs(R, A0, pv)
@@ -800,7 +807,7 @@ def _refine(t0, t1, q0, qd0, h_f, h_s, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, t
         for sidx in range(1, ns + 1):
             tau = hpc if sidx == ns else sidx * (hpc / ns)
             for i in range(M):
-                qq, qv, f, fd, fdd = _poly_state(q0, qd0, w, z, wd, cf, pp, tau, Ek, 1, i)
+                qq, qv, f, fd, fdd = _poly_state(q0[i], qd0[i], w, z, wd, cf, pp, tau, Ek, _GIVEN, i)
                 _derivatives(qq, qv, f, fd, fdd, w, z, A1, i)
                 compose_transitions(E1, Ek, i)
             _rows_obs(R, A1, ob)
@@ -829,7 +836,7 @@ def _coarse_pass(speed, w, z, wd, R, n_out, low, i0, h_hi, ns_reg, tr_x, tr_dx, 
     dt = t_end / n_c
     tiny = 1e-9 * h_f
     n_iv = 0
-    nst = 0
+    nst = ZERO
     ie = 0
     tc = 0.0
     for j in range(n_c):
@@ -843,7 +850,7 @@ def _coarse_pass(speed, w, z, wd, R, n_out, low, i0, h_hi, ns_reg, tr_x, tr_dx, 
             if ie < ev.size and ev[ie] < t1g - tiny:
                 t1 = ev[ie]
             h = t1 - tc
-            how = 1 if abs(h - dt) <= 1e-9 * dt else 2
+            how = _GIVEN if abs(h - dt) <= 1e-9 * dt else _COMPUTE
             _advance(at_event, tc, t1, how, speed, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf,
                      w, z, wd, Eu, R, q, qd, F0, F1, cf, pp, A0, A1, pv, ob)
             if h <= h_f * (1.0 + 1e-9):
@@ -853,7 +860,7 @@ def _coarse_pass(speed, w, z, wd, R, n_out, low, i0, h_hi, ns_reg, tr_x, tr_dx, 
                 i_hi = M
                 ns = max(1, int(math.ceil(h / h_hi - 1e-9))) if i0 < M else 1
                 if ns > 1:
-                    how_s = 1 if how == 1 and ns == ns_reg else 2
+                    how_s = _GIVEN if how == _GIVEN and ns == ns_reg else _COMPUTE
                     _high_modes(tc, h, ns, how_s, Es, i0, speed, tr_x, tr_dx, tr_n, tr_off, tr_f,
                                 tr_df, tr_ddf, w, z, wd, q, qd, F0, F1, Fa, Fb, cfs, pps, amp, A1)
                     _rows_obs(R, A1, ob)
@@ -899,7 +906,7 @@ def _refine_pass(order, n_iv, nst, h_f, h_s, speed, w, z, wd, R, n_out, tr_x, tr
     return nst
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def general_passage_maxima(speed, omegas, zetas, R, n_out, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df,
                            tr_ddf, t_end, mode_steps, spp, res):
     """Maxima over one passage of the linear outputs ``R @ q``, any mode shapes, into ``res``
@@ -1015,27 +1022,3 @@ def general_passage_maxima(speed, omegas, zetas, R, n_out, tr_x, tr_dx, tr_n, tr
     res[3] = arg[0]
     res[4] = arg[1]
 
-
-@njit(cache=True)
-def _general_one(s, speeds, omegas, zetas, R, n_out, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf,
-                 extent, tail, mode_steps, spp, out):
-    V = speeds[s]
-    t_end = extent / V + tail
-    general_passage_maxima(V, omegas, zetas, R, n_out, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df,
-                           tr_ddf, t_end, mode_steps, spp, out[s])
-
-
-def general_sweep(speeds, positions, loads, omegas, zetas, R, n_out, seg_a, seg_b, seg_dx, seg_n,
-                  seg_off, tab_phi, tab_dphi, tab_ddphi, tail, mode_steps, f_free, spp, out):
-    """Passage maxima at every speed into ``out[s]``, any mode shapes (the train's forcing table
-    built once for all of them); compiled as :func:`general_sweep_serial` and, threads over the
-    speeds, :func:`general_sweep_parallel`."""
-    tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df, tr_ddf = train_table(
-        positions, loads, seg_a, seg_b, seg_dx, seg_n, seg_off, tab_phi, tab_dphi, tab_ddphi)
-    extent = positions[positions.size - 1] + seg_b[seg_b.size - 1]
-    for s in prange(speeds.size):
-        _general_one(s, speeds, omegas, zetas, R, n_out, tr_x, tr_dx, tr_n, tr_off, tr_f, tr_df,
-                     tr_ddf, extent, tail, mode_steps, spp, out)
-
-
-general_sweep_serial, general_sweep_parallel = serial_and_parallel(general_sweep)

@@ -7,8 +7,7 @@
   interior extrema (:func:`hermite_extrema`, the roots of its derivative);
 * the Newton step that locates an extremum on the exact solution (:func:`newton_take`), shared by
   the locators of both paths, which differ only in how they evaluate the solution;
-* the store of candidates (:func:`prune`);
-* a sweep over speeds compiled serial and parallel from one body (:func:`serial_and_parallel`).
+* the store of candidates (:func:`prune`).
 
 Between two samples of an output with exact values and slopes at both ends, the cubic Hermite
 interpolant points at the interior extrema; the candidates within :data:`MARGIN` of the largest
@@ -20,7 +19,6 @@ compiled without reference counting.
 from __future__ import annotations
 
 import math
-import types
 
 import numpy as np
 
@@ -36,6 +34,13 @@ SETTLED = 2e-13
 is at most ``1e-13 |y|``: ``y'^2 <= 2e-13 |y y''|``."""
 STORE = 128
 """Candidates kept for exact location at the end of a passage (pruned as the maximum grows)."""
+ZERO = np.int64(0)
+"""The integer 0 where a kernel hands it to another kernel: as an argument (the first mode, the
+first row) or as the start of a counter it passes on (candidates stored, intervals). numba
+compiles a kernel once per type it is called with, and the literal ``0`` is a type of its own:
+a ``0`` written at one call and an ``int64`` at another, or a counter typed ``0`` in the first
+round of type inference and ``int64`` after its first increment, compile the same kernel twice.
+A numpy scalar is an ``int64`` everywhere."""
 
 
 # ---------------------------------------------------------------------------
@@ -167,21 +172,3 @@ def prune(S, n, hm):
             k += 1
     return k
 
-
-# ---------------------------------------------------------------------------
-# serial and parallel sweeps from one body
-# ---------------------------------------------------------------------------
-def serial_and_parallel(body):
-    """Two compiled sweeps from the one Python ``body`` (a loop over speeds written with
-    ``prange``): ``(serial, parallel)``, on the calling thread (without ``parallel=True`` numba
-    runs ``prange`` as ``range``) and threaded over the speeds. Each is a copy of ``body`` under
-    its own name (``<name>_serial``, ``<name>_parallel``), so that numba caches them apart."""
-    twins = []
-    for suffix, flags in (("_serial", {}), ("_parallel", {"parallel": True})):
-        f = types.FunctionType(body.__code__, body.__globals__, body.__name__ + suffix,
-                               body.__defaults__, body.__closure__)
-        f.__qualname__ = body.__qualname__ + suffix
-        f.__doc__ = body.__doc__
-        f.__module__ = body.__module__
-        twins.append(njit(cache=True, **flags)(f))
-    return twins[0], twins[1]

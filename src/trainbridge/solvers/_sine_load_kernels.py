@@ -48,7 +48,10 @@ then enter pass 1 by their amplitudes only.
 
 Speed: the hot loops touch arrays only by indexing and call scalar helpers. An array handed to
 a compiled helper costs two atomic reference-count operations per call; in the first version
-they were 70 % of a 1-mode passage (perf: ``NRT_incref``/``NRT_decref``).
+they were 70 % of a 1-mode passage (perf: ``NRT_incref``/``NRT_decref``). A sweep runs
+:func:`sine_passages` (the passage in a loop over a chunk of speeds), which releases the GIL:
+chunks of speeds run on Python threads (:func:`trainbridge.solvers._compile.in_threads`) from the
+one compiled body, no parallel twin of it.
 """
 
 from __future__ import annotations
@@ -57,14 +60,14 @@ import math
 
 import numpy as np
 
-from ._compile import njit, prange
+from ._compile import njit
 from ._kernel_blocks import (
     NEWTON,
+    ZERO,
     free_transition,
     hermite_bound,
     hermite_extrema,
     newton_take,
-    serial_and_parallel,
 )
 
 _DETUNE = 1e-8
@@ -388,7 +391,7 @@ def _refine_nested(X0, h, ns, hsub, spp, n_out, need, w, z, wd, W, al, be, R, EA
             PA[r, 2] = a2
             PA[r, 3] = a3
         if deep:
-            _refine(XA, hf, nf, 0, n_out, n_out, need, w, z, wd, W, al, be, R, Et, Xs, Xe, Dd, amp, prow,
+            _refine(XA, hf, nf, ZERO, n_out, n_out, need, w, z, wd, W, al, be, R, Et, Xs, Xe, Dd, amp, prow,
                     erow, mx, arg)
         for i in range(M):
             for k in range(4):
@@ -569,7 +572,7 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
     mx = np.zeros(3)
     arg = np.zeros(2, dtype=np.int64)
     tw_kept = True  # pl holds the twist rows at the interval's start
-    nint = 0
+    nint = ZERO  # (int64 from the start: one compilation of _second_pass)
     tc = 0.0
     ie = 0
     ix = 0
@@ -758,12 +761,15 @@ def sine_passage_maxima(speed, positions, loads, span, nums, inv_mass, omegas, z
     res[4] = arg[1]
 
 
-def sine_sweep(speeds, positions, loads, span, nums, inv_mass, omegas, zetas, R, n_out, tail, spp, out):
-    """Fill ``out[s, :]`` with the passage maxima at every speed; compiled as
-    :func:`sine_sweep_serial` and, threads over the speeds, :func:`sine_sweep_parallel`."""
-    for s in prange(speeds.size):
+@njit(cache=True, nogil=True)
+def sine_passages(speeds, first, stop, positions, loads, span, nums, inv_mass, omegas, zetas, R, n_out,
+                  tail, spp, out):
+    """:func:`sine_passage_maxima` at the speeds ``speeds[first:stop]`` into ``out[first:stop]``.
+
+    The one sweep kernel: a sweep calls it once on the calling thread, or once per chunk of
+    speeds from several Python threads (it releases the GIL). A call per chunk, not per speed:
+    Python's call of a kernel of 13 arguments (a few microseconds) was 6 % of the HSLM-A envelope
+    of three sine modes, this loop costs 1.6 s of compiling (docs/benchmarks.md)."""
+    for s in range(first, stop):
         sine_passage_maxima(speeds[s], positions, loads, span, nums, inv_mass, omegas, zetas, R, n_out,
                             tail, spp, out[s])
-
-
-sine_sweep_serial, sine_sweep_parallel = serial_and_parallel(sine_sweep)

@@ -464,20 +464,12 @@ def _active(rows) -> np.ndarray:
     return keep
 
 
-def _run(serial, parallel, work: float, n_speeds: int, args) -> None:
-    """Run a sweep kernel serially below :data:`PARALLEL_WORK`, else on as many threads as pay."""
+def _threads(work: float, n_speeds: int) -> int:
+    """Threads for a sweep of ``work`` mode-steps: one below :data:`PARALLEL_WORK` a thread, else
+    as many as pay, at most numba's number of threads and the number of speeds."""
     import numba
 
-    available = numba.get_num_threads()
-    threads = int(min(available, n_speeds, max(1, work // PARALLEL_WORK)))
-    if threads <= 1:
-        serial(*args)
-        return
-    numba.set_num_threads(threads)
-    try:
-        parallel(*args)
-    finally:
-        numba.set_num_threads(available)
+    return int(min(numba.get_num_threads(), n_speeds, max(1, work // PARALLEL_WORK)))
 
 
 def sweep_maxima(
@@ -568,7 +560,6 @@ def sweep_outputs(structure, train, speeds, rows, twist=None,
             keep[0] = True
     R = np.ascontiguousarray(R_all[:, keep])
     n_out = out_rows.shape[0]
-    k = _get_kernels()
     pos = np.ascontiguousarray(train.positions, dtype=float)
     loads = np.ascontiguousarray(train.loads, dtype=float)
     omegas = np.ascontiguousarray(np.asarray(structure.omegas, float)[keep])
@@ -577,12 +568,13 @@ def sweep_outputs(structure, train, speeds, rows, twist=None,
     out = np.zeros((v.size, 5))
     work_rows = omegas.size * (1.0 + 0.5 * R.shape[0])
     if sine is not None:
+        k = _get_kernels()
         L, nums, amps = sine
         nums = np.ascontiguousarray(nums[keep])
         inv_mass = np.ascontiguousarray(amps[keep] / np.asarray(structure.modal_masses, float)[keep])
         steps = sum(k.sine_steps(s, pos, L, nums, omegas, tail, spp) for s in v)
-        args = (v, pos, loads, L, nums, inv_mass, omegas, zetas, R, n_out, tail, spp, out)
-        _run(k.sine_sweep_serial, k.sine_sweep_parallel, steps * work_rows, v.size, args)
+        _sine_sweep(v, pos, loads, L, nums, inv_mass, omegas, zetas, R, n_out, tail, spp, out,
+                    _threads(steps * work_rows, v.size))
         return out
     k = _get_general_kernels()
     table = shape_table(structure, keep)
@@ -591,10 +583,47 @@ def sweep_outputs(structure, train, speeds, rows, twist=None,
     for s in v:
         t_end = analysis_duration(structure, train, s)
         steps += k.general_steps(s, t_end, table.step_length, f_free, spp)
-    args = (v, pos, loads, omegas, zetas, R, n_out, *table.arrays(), tail, table.mode_steps,
-            f_free, spp, out)
-    _run(k.general_sweep_serial, k.general_sweep_parallel, 3 * steps * work_rows, v.size, args)
+    _general_sweep(v, pos, loads, omegas, zetas, R, n_out, table, tail, table.mode_steps, spp, out,
+                   _threads(3 * steps * work_rows, v.size))
     return out
+
+
+def _sine_sweep(v, pos, loads, L, nums, inv_mass, omegas, zetas, R, n_out, tail, spp, out, threads):
+    """Sine modes: the passage maxima at every speed of ``v`` into ``out[i]`` on ``threads``
+    threads, in chunks of speeds (the kernel releases the GIL; one compiled body whatever the
+    threads): one chunk on one thread, else about eight a thread, taken as threads come free."""
+    from ._compile import in_threads
+
+    k = _get_kernels()
+    n = v.size
+    size = n if threads <= 1 else max(1, -(-n // (8 * threads)))
+    starts = list(range(0, n, size))
+
+    def chunk(c):
+        a = starts[c]
+        k.sine_passages(v, a, min(n, a + size), pos, loads, L, nums, inv_mass, omegas, zetas, R, n_out, tail,
+                        spp, out)
+
+    in_threads(chunk, len(starts), threads)
+
+
+def _general_sweep(v, pos, loads, omegas, zetas, R, n_out, table, tail, mode_steps, spp, out, threads):
+    """Any shapes: the passage maxima at every speed of ``v`` into ``out[i]`` on ``threads``
+    threads, the train's forcing table (:class:`ShapeTable` ``table``) built once for all;
+    ``mode_steps`` [m] the forcing step of each mode (``table.mode_steps``)."""
+    from ._compile import in_threads
+
+    k = _get_general_kernels()
+    tr = k.train_table(pos, loads, *table.arrays())
+    extent = pos[-1] + table.seg_b[-1]
+    speeds = v.tolist()
+
+    def one(i):
+        V = speeds[i]
+        k.general_passage_maxima(V, omegas, zetas, R, n_out, *tr, extent / V + tail, mode_steps, spp,
+                                 out[i])
+
+    in_threads(one, len(speeds), threads)
 
 
 def tlm_row(
