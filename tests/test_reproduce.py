@@ -101,6 +101,17 @@ def test_cli_reproduce(tmp_path):
     assert bad.returncode == 2 and "fig4" in bad.stderr and "Traceback" not in bad.stderr
 
 
+def test_figures_in_two_processes_are_the_files_of_one(tmp_path):
+    """``jobs=2`` (the default: figures in two processes) writes the bytes ``jobs=1`` writes."""
+    ids = ["fig5", "table2"]
+    one = paper.reproduce(ids, tmp_path / "one", progress=False, jobs=1)
+    two = paper.reproduce(ids, tmp_path / "two", progress=False, jobs=2)
+    assert [r.id for r in two] == ids and [r.summary for r in two] == [r.summary for r in one]
+    for fid in ids:
+        for ext in ("csv", "png"):
+            assert (tmp_path / "two" / f"{fid}.{ext}").read_bytes() == (tmp_path / "one" / f"{fid}.{ext}").read_bytes()
+
+
 def test_fig5_contact_forces_grow_towards_the_rear(tmp_path):
     """Paper §3.2 / conclusion 2, Fig. 5: rear wheelsets oscillate more (about +/-8 %)."""
     res = paper.reproduce(["fig5"], tmp_path, progress=False)

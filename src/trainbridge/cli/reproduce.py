@@ -2,7 +2,8 @@
 
 Writes ``<id>.png`` and ``<id>.csv`` for each of fig1, fig2, fig5, fig6, fig7,
 fig8, fig9, fig10, fig11 and table2 (default: all, into ``figures/``), printing
-one progress line per figure on stderr. The parametric cases are kept in
+one progress line per figure on stderr; figures run two at a time in two
+processes (``--jobs``). The parametric cases are kept in
 ``DIR/reproduce.sqlite`` (or ``--db``): a second run, or a run after an
 interruption, reuses every case already computed.
 """
@@ -10,6 +11,7 @@ interruption, reuses every case already computed.
 from __future__ import annotations
 
 import sys
+import time
 from pathlib import Path
 
 
@@ -36,6 +38,12 @@ def add_arguments(parser) -> None:
         help="local worker processes for the dimensional studies (default: CPU count)",
     )
     parser.add_argument(
+        "--jobs",
+        type=int,
+        default=None,
+        help="figures computed at once, one process each (default: 2, at most the CPU count)",
+    )
+    parser.add_argument(
         "--no-progress",
         dest="progress",
         action="store_false",
@@ -52,24 +60,26 @@ def execute(args) -> int:
     ids = resolve_ids(args.ids)
     if args.workers is not None and args.workers < 1:
         raise InputError("workers", f"must be at least 1, got {args.workers}")
+    if args.jobs is not None and args.jobs < 1:
+        raise InputError("jobs", f"must be at least 1, got {args.jobs}")
     output_dir(args.out, "out")
     if args.db is not None and Path(args.db).absolute().parent != Path(args.out).absolute():
         output_file(args.db, "db")  # (a store inside OUT is checked once OUT exists)
 
-    def report(i, n, fid, res, seconds):
-        if res is None:
-            print(f"[{i}/{n}] {fid} ...", file=sys.stderr, flush=True)
-        else:
-            names = ", ".join(p.name for p in res.paths)
-            print(
-                f"[{i}/{n}] {fid} done in {seconds:.1f} s: {names}; {res.summary}",
-                file=sys.stderr,
-                flush=True,
-            )
-
+    t0 = time.perf_counter()
     results = reproduce(
-        ids, args.out, db=args.db, workers=args.workers, progress=args.progress, report=report
+        ids, args.out, db=args.db, workers=args.workers, progress=args.progress, report=_report,
+        jobs=args.jobs,
     )
-    total = sum(r.seconds for r in results)
-    print(f"{len(results)} figure(s) written to {args.out} in {total:.1f} s", file=sys.stderr)
+    wall = time.perf_counter() - t0
+    print(f"{len(results)} figure(s) written to {args.out} in {wall:.1f} s", file=sys.stderr)
     return 0
+
+
+def _report(i, n, fid, res, seconds):
+    """One progress line per figure on stderr (module level: called in the figures' processes)."""
+    if res is None:
+        print(f"[{i}/{n}] {fid} ...", file=sys.stderr, flush=True)
+    else:
+        names = ", ".join(p.name for p in res.paths)
+        print(f"[{i}/{n}] {fid} done in {seconds:.1f} s: {names}; {res.summary}", file=sys.stderr, flush=True)

@@ -8,11 +8,18 @@ data through the public API, writes ``<id>.csv`` and ``<id>.png`` into
 through the study engine (:mod:`trainbridge.analysis.study`) into the SQLite
 store ``ctx.db``, so a reproduction interrupted half-way resumes, and figures
 sharing cases (Fig. 6-7 and Fig. 9; Fig. 10 and 11) compute them once.
+
+Several figures run in several processes at once (``jobs``, default two): each
+figure and the figures sharing cases (:data:`SHARED`) are one task, taken by
+the next free process, the longest first (:data:`SECONDS`). Every figure writes
+its own files, the store takes concurrent writers, so the files are those of
+one process.
 """
 
 from __future__ import annotations
 
 import importlib
+import os
 import time
 from pathlib import Path
 
@@ -34,6 +41,15 @@ REGISTRY = {
 """Figure/table id -> module."""
 
 IDS = tuple(REGISTRY)
+
+SHARED = (("fig6", "fig7", "fig9"), ("fig10", "fig11"))
+"""Figures that read the same parametric cases: run one after the other in one process (the first
+computes the cases, the others read them from the store)."""
+
+SECONDS = {"fig1": 18.0, "fig2": 11.0, "fig5": 1.0, "fig6": 4.5, "fig7": 4.0, "fig8": 3.5,
+           "fig9": 0.5, "fig10": 20.0, "fig11": 11.0, "table2": 1.5}
+"""About how long each figure takes on one core (a quiet 2-core machine, kernels compiled), for
+the order in which the tasks start only."""
 
 
 def module(fig_id: str):
@@ -60,7 +76,7 @@ def resolve_ids(ids) -> list[str]:
 
 
 def reproduce(
-    ids=("all",), out="figures", *, db=None, workers=None, progress=True, report=None
+    ids=("all",), out="figures", *, db=None, workers=None, progress=True, report=None, jobs=None
 ) -> list[FigureOutput]:
     """Regenerate figures/tables ``ids`` into the directory ``out``.
 
@@ -73,31 +89,72 @@ def reproduce(
     db : str or Path, optional
         SQLite store of the parametric cases (default ``<out>/reproduce.sqlite``).
     workers : int, optional
-        Local worker processes for the dimensional studies (default: CPU count).
+        Local worker processes for the dimensional studies (default: CPU count; one per figure
+        process when several figures run at once).
     progress : bool
         Progress bars of the studies on stderr (when it is a terminal).
     report : callable, optional
         ``report(i, n, fig_id, output_or_None, seconds)`` called before and
-        after each figure (the CLI prints progress with it).
+        after each figure (the CLI prints progress with it; with several processes it is called
+        in them, so it must be a module-level function).
+    jobs : int, optional
+        Figures computed at once, each in its own process (default: 2, at most the CPU count);
+        1 runs them one after the other in this process.
+
+    Returns the outputs in the order of ``ids``.
     """
     ids = resolve_ids(ids)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    ctx = Context(
-        out=out, db=Path(db) if db else out / "reproduce.sqlite", workers=workers, progress=progress
-    )
+    db = Path(db) if db else out / "reproduce.sqlite"
+    jobs = min(2, os.cpu_count() or 1) if jobs is None else int(jobs)
+    tasks = _tasks(ids)
+    if jobs <= 1 or len(tasks) <= 1:
+        return _run_figures(ids, list(range(len(ids))), len(ids), out, db, workers, progress, report)
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    tasks.sort(key=lambda t: -sum(SECONDS.get(f, 10.0) for f in t))
+    n = len(ids)
+    per_process = 1 if workers is None else workers
+    # spawn: the children start clean (no copy of this process's numba threads or open store)
+    with ProcessPoolExecutor(min(jobs, len(tasks)), mp_context=multiprocessing.get_context("spawn")) as pool:
+        futures = [pool.submit(_run_figures, t, [ids.index(f) for f in t], n, out, db, per_process, progress,
+                               report) for t in tasks]
+        done = {r.id: r for f in futures for r in f.result()}
+    return [done[fid] for fid in ids]
+
+
+def _tasks(ids) -> list[list[str]]:
+    """``ids`` in tasks: one per figure, the figures of a :data:`SHARED` group together (in the
+    order of ``ids``)."""
+    tasks, placed = [], set()
+    for fid in ids:
+        if fid in placed:
+            continue
+        group = next((g for g in SHARED if fid in g), (fid,))
+        task = [f for f in ids if f in group and f not in placed]
+        placed.update(task)
+        tasks.append(task)
+    return tasks
+
+
+def _run_figures(ids, numbers, n, out, db, workers, progress, report) -> list[FigureOutput]:
+    """Figures ``ids`` one after the other in this process (``numbers``: their places among the
+    ``n`` of the whole reproduction, for ``report``)."""
+    ctx = Context(out=Path(out), db=Path(db), workers=workers, progress=progress)
     results = []
     try:
-        for i, fid in enumerate(ids, 1):
+        for i, fid in zip(numbers, ids):
             mod = module(fid)
             if report:
-                report(i, len(ids), fid, None, 0.0)
+                report(i + 1, n, fid, None, 0.0)
             t0 = time.perf_counter()
             res = mod.run(ctx)
             res = FigureOutput(res.id, res.paths, res.summary, time.perf_counter() - t0)
             results.append(res)
             if report:
-                report(i, len(ids), fid, res, res.seconds)
+                report(i + 1, n, fid, res, res.seconds)
     finally:
         ctx.close()
     return results
