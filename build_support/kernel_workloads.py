@@ -113,10 +113,13 @@ WORKLOADS = [
     "dimensionless",
 ]
 
-# two groups of about equal compile time, one process each at wheel build (setup.py)
+# two groups of about equal compile time, one process each at wheel build (setup.py), each
+# kernel module in one group only (bench_compile.py, CPU seconds on 2 cores: the travelling loads
+# 21 + 27 s, the dimensionless SIM 1 s; the coupled DIM/SIM 30 s, which the SIM workloads then
+# load, unilateral contact 21 s)
 GROUPS = (
-    ["envelope", "check", "three_span", "sim_3modes"],
-    ["dim_eurostar", "dim_unilateral", "sim", "dimensionless"],
+    ["envelope", "check", "three_span", "dimensionless"],
+    ["dim_eurostar", "sim", "sim_3modes", "dim_unilateral"],
 )
 
 

@@ -114,15 +114,15 @@ def on_compile_start(callback) -> None:
             _CLOCK.callbacks.append(callback)
 
 
-# Seconds to compile, with an empty cache on 2 quiet cores, what a first command needs from
-# each kernel module (benchmarks/bench_compile.py: the wall seconds under load 15-20 scaled by
-# the build's CPU time, docs/benchmarks.md); only for the notice, an order of magnitude.
+# Seconds to compile, with an empty cache on 2 cores, what a first command needs from each
+# kernel module (benchmarks/bench_compile.py: the CPU seconds of the compiling thread,
+# 2026-12-24, docs/benchmarks.md); only for the notice, an order of magnitude.
 _COLD_SECONDS = {
-    "_sine_load_kernels": 35.0,
-    "_general_load_kernels": 55.0,
-    "_coupled_kernels": 50.0,
-    "_unilateral_kernels": 30.0,
-    "_kernel": 10.0,
+    "_sine_load_kernels": 20.0,
+    "_general_load_kernels": 30.0,
+    "_coupled_kernels": 30.0,
+    "_unilateral_kernels": 20.0,
+    "_kernel": 5.0,
 }
 
 
