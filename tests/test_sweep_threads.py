@@ -25,16 +25,17 @@ DECK = Bridge(span=25.0, mass_per_length=22000.0, frequency=6.0, damping=0.01, m
 
 
 def test_every_index_once_on_several_threads_and_errors_reach_the_caller():
-    seen, names = [], set()
+    seen = []
     lock = threading.Lock()
 
     def one(i):
         with lock:
             seen.append(i)
-            names.add(threading.current_thread().name)
 
-    in_threads(one, 101, 3)
+    calls = []
+    in_threads(one, 101, 3, progress=lambda done, total: calls.append((done, total)))
     assert sorted(seen) == list(range(101))
+    assert calls == [(i, 101) for i in range(1, 102)]
 
     def bad(i):
         if i == 7:

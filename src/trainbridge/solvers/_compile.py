@@ -132,15 +132,27 @@ def cold_compile_estimate(py_func=None) -> float:
     return _COLD_SECONDS.get(module.rsplit(".", 1)[-1], 30.0)
 
 
-def in_threads(one, total: int, workers: int) -> None:
+def in_threads(one, total: int, workers: int, progress=None) -> None:
     """``one(i)`` for every ``i < total`` on ``workers`` threads, the calling one included.
 
     ``one`` calls a kernel compiled with ``nogil=True``, so the threads compute at the same
     time. Each thread takes the next index as it finishes one (passages differ in cost); the
-    first exception raised by ``one`` is raised here once every thread has stopped."""
+    first exception raised by ``one`` is raised here once every thread has stopped.
+    ``progress(done, total)``, if given, is called after each ``one`` (one call at a time, from
+    the thread that finished it)."""
+    lock = threading.Lock()
+    done = [0]
+
+    def run(i):
+        one(i)
+        if progress is not None:
+            with lock:
+                done[0] += 1
+                progress(done[0], total)
+
     if workers <= 1 or total <= 1:
         for i in range(total):
-            one(i)
+            run(i)
         return
     from concurrent.futures import ThreadPoolExecutor
 
@@ -150,7 +162,7 @@ def in_threads(one, total: int, workers: int) -> None:
         for i in ids:
             if i >= total:
                 return
-            one(i)
+            run(i)
 
     with ThreadPoolExecutor(min(workers, total) - 1) as pool:
         others = [pool.submit(work) for _ in range(min(workers, total) - 1)]
