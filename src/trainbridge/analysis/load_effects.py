@@ -79,23 +79,37 @@ def add_to_rows(bridge, train, speeds, options, model, rows) -> list[dict]:
     if unavailable(bridge, model) is not None:
         return rows
     pts = reading_points(bridge, options)
+    plan = extrema_plan(bridge, model, pts)
     out = []
     for speed, row in zip(speeds, rows):
-        out.append({**row, **speed_effects(bridge, train, float(speed), model, options, pts).row_fields()})
+        eff = speed_effects(bridge, train, float(speed), model, options, pts, plan)
+        out.append({**row, **eff.row_fields()})
     return out
 
 
-def speed_effects(bridge, train, speed, model, options, points_m):
-    """Load effects at ``points_m`` [m] of one passage, for their extrema: constant loads by
-    :func:`~trainbridge.solvers.forces.passage_extrema` (no history built), else from the
-    model's passage and its contact forces."""
-    from ..options import AnalysisOptions
+def extrema_plan(bridge, model, points_m):
+    """The :class:`~trainbridge.solvers.forces.ExtremaPlan` of the exact extrema of constant loads
+    at ``points_m`` [m], or ``None`` where the model's passages give the load effects."""
     from ..structures.influence import BeamInfluence
 
-    if model.constant_loads and isinstance(train, AxleTrain) and BeamInfluence.of(bridge) is not None:
-        from ..solvers.forces import passage_extrema
+    if not model.constant_loads or BeamInfluence.of(bridge) is None:
+        return None
+    from ..solvers.forces import ExtremaPlan
 
-        return passage_extrema(bridge, train, speed, points_m)
+    return ExtremaPlan.of(bridge, points_m)
+
+
+def speed_effects(bridge, train, speed, model, options, points_m, plan=None):
+    """Load effects at ``points_m`` [m] of one passage, for their extrema: constant loads by
+    :func:`~trainbridge.solvers.forces.passage_extrema` (exact extrema, no history built; ``plan``
+    from :func:`extrema_plan` for the same points), else from the model's passage and its contact
+    forces (their histories on the passage's time grid)."""
+    from ..options import AnalysisOptions
+
+    if plan is None and isinstance(train, AxleTrain):
+        plan = extrema_plan(bridge, model, points_m)
+    if plan is not None and isinstance(train, AxleTrain):
+        return plan.extrema(train, speed)
     simulate = model.load_passage("model")
     opts = dataclasses.replace(options or AnalysisOptions(), forces=False)
     return passage_effects(bridge, simulate(bridge, train, speed, opts), points_m)
@@ -146,11 +160,12 @@ def check_load_effects(bridge, trains, speeds, model, options, phi_static,
         out[kind] = {"positions": pts[kind], "phi_dyn": 0.0, "governing_train": None,
                      "governing_speed_kmh": None, "static": 0.0}
     static = {}
+    plan = extrema_plan(bridge, get_model(model), allx)
     for tr in trains:
         st = static_crawl(bridge, tr, allx)
         static[tr.name] = st
         for speed in v:
-            eff = speed_effects(bridge, tr, float(speed), get_model(model), opts, allx)
+            eff = speed_effects(bridge, tr, float(speed), get_model(model), opts, allx, plan)
             col = 0
             for kind in kinds:
                 n = len(pts[kind])

@@ -342,46 +342,175 @@ def lm71_moment(structure, x_read: float, sign: int = 1, resolution: float = 0.0
     return sign * max(best, 0.0)
 
 
-def passage_extrema(structure, train, speed: float, points_m, samples_per_period: int = 20) -> LoadEffects:
-    """The moments and shears at ``points_m`` of a passage of constant axle loads, sampled for
-    their extrema only (sweeps): a uniform grid of ``1/samples_per_period`` of the highest
-    mode's period (modal coordinates by first-order hold) from the entry of axle 1 to one
-    fundamental period after the exit of the last axle, plus every instant an axle stands on
-    a reading point or a support (just before and after it, where the static part peaks and
-    the shear jumps), where the modal part is interpolated linearly.
+SAMPLES_PER_PERIOD = 8
+"""Samples per period of the fastest component where :func:`passage_extrema` refines (the grid of
+the Hermite proposals; the extrema themselves are located on the exact solution)."""
 
-    The result's rows are the grid instants followed by the extra ones (unordered in time).
+COARSE_SAMPLES = 3.0
+"""Samples per period of the fastest component on the grid of the first pass of
+:func:`passage_extrema` (besides the events), where every interval is bounded."""
+
+FORCING_TOLERANCE = 1e-8
+"""Any shapes in :func:`passage_extrema`: bound ``(k V h)^4 / 384`` of the cubic Hermite forcing
+error relative to the forcing (``k`` a mode's wavenumber, ``h`` the step)."""
+
+
+def _sides(fm, p) -> tuple:
+    """The sides a shear is read on at ``p``: both over an interior support, else inside the deck."""
+    return (-1, 1) if np.isin(p, fm.influence.nodes[1:-1]) else ((1,) if p <= 0.0 else (-1,))
+
+
+def _influence_table(lines, xb) -> np.ndarray:
+    """``coef[r, b, 0:4]``: influence line ``r`` on the piece ``[xb[b], xb[b + 1]]`` as the cubic
+    ``c0 + c1 u + c2 u^2 + c3 u^3`` of ``u = (x - xb[b]) / ell_b`` (exact: the lines are cubic
+    between supports and the reading point), from its values at four points inside the piece."""
+    u = 0.5 - 0.5 * np.cos(np.pi * (np.arange(4) + 0.5) / 4)  # Chebyshev points of (0, 1)
+    V = np.vander(u, 4, increasing=True)
+    x = xb[:-1, None] + np.diff(xb)[:, None] * u[None, :]  # (nb, 4)
+    return np.stack([np.linalg.solve(V, line(x).T).T for line in lines])
+
+
+@dataclass(frozen=True)
+class ExtremaPlan:
+    """What :func:`passage_extrema` needs of a structure and its reading points, built once for
+    every passage of a sweep: the outputs (a moment and one shear per side at each point), their
+    modal coefficients ``R`` (outputs x modes) and influence lines as cubics on the pieces between
+    the breakpoints ``xb`` (supports and reading points)."""
+
+    structure: object
+    points_m: np.ndarray
+    owner: tuple  # (point index, 0 moment / 1 shear) of every output
+    R: np.ndarray
+    xb: np.ndarray
+    coef: np.ndarray
+    sine: bool
+    k_modes: np.ndarray | None  # wavenumbers [1/m] of the modes (any shapes)
+
+    @classmethod
+    def of(cls, structure, points_m) -> ExtremaPlan:
+        from .moving_loads import FORCING_TOLERANCE as TABLE_TOLERANCE
+        from .moving_loads import shape_table
+
+        fm = ForceModel.of(structure)
+        pts = np.atleast_1d(np.asarray(points_m, float))
+        L = float(structure.length)
+        lines, rows, owner = [], [], []
+        for j, p in enumerate(pts):
+            lines.append(fm.influence.line(p, "moment"))
+            rows.append(fm.modal_moments(np.array(p), -1))
+            owner.append((j, 0))
+            for side in _sides(fm, p):
+                lines.append(fm.influence.line(p, "shear", side))
+                rows.append(fm.modal_shears(np.array(p), side))
+                owner.append((j, 1))
+        xb = np.unique(np.concatenate([fm.influence.nodes, np.clip(pts, 0.0, L)]))
+        sine = structure.sine_span is not None and abs(float(structure.sine_span) - L) <= 1e-12 * L
+        k_modes = None
+        if not sine:  # the wavenumbers behind the shape table's steps
+            k_modes = (46080.0 * TABLE_TOLERANCE) ** (1.0 / 6.0) / shape_table(structure).mode_steps
+        return cls(structure, pts, tuple(owner), np.ascontiguousarray(np.array(rows, float).reshape(
+            len(rows), structure.modes)), np.ascontiguousarray(xb),
+            np.ascontiguousarray(_influence_table(lines, xb)), sine, k_modes)
+
+    def extrema(self, train, speed: float, samples_per_period: int = SAMPLES_PER_PERIOD,
+                coarse: float = COARSE_SAMPLES) -> LoadEffects:
+        """:func:`passage_extrema` of ``train`` at ``speed`` [m/s]."""
+        from . import _force_kernels as k
+        from .moving_loads import _modal_constants, _particular, analysis_duration
+
+        st = self.structure
+        L = float(st.length)
+        V = float(speed)
+        d = np.ascontiguousarray(train.positions, float)
+        P = np.ascontiguousarray(train.loads, float)
+        M = int(st.modes)
+        if self.sine:
+            w, z, Om = _modal_constants(st, V)
+            al, be = _particular(w, z, Om)
+            wmax = np.maximum(w, Om)
+            h_force = np.inf
+        else:
+            w, z = np.asarray(st.omegas, float), np.asarray(st.dampings, float)
+            wmax = np.maximum(w, self.k_modes * V)
+            h_force = (384.0 * FORCING_TOLERANCE) ** 0.25 / (float(self.k_modes.max()) * V)
+            Om = al = be = np.zeros(M)
+        t_end = analysis_duration(st, train, V)
+        h = min(2.0 * np.pi / (float(wmax.max()) * float(coarse)), h_force)
+        t, event = _grid(t_end, h, ((self.xb[:, None] + d[None, :]) / V).ravel())
+        if self.sine:
+            F0 = Fd0 = F1 = Fd1 = np.zeros((1, M))
+        else:
+            F0, Fd0, F1, Fd1 = _interval_forcing(st, t, V, d, P)
+        res = np.zeros((self.R.shape[0], 2))
+        absolute = np.array([what == 1 for _, what in self.owner])
+        k.passage_extrema(0 if self.sine else 1, t, event, V, d, P, L, *(np.ascontiguousarray(a, float) for a in (
+            w, z, Om, 1.0 / np.asarray(st.modal_masses, float), al, be)), F0, Fd0, F1, Fd1, self.R, self.xb,
+            np.ascontiguousarray(np.diff(self.xb)), self.coef, np.ascontiguousarray(wmax, float), absolute,
+            int(samples_per_period), res)
+        n = self.points_m.size
+        moment = np.zeros((2, n))
+        shear = np.zeros((2, n))
+        for (j, what), (hi, lo) in zip(self.owner, res):
+            if what == 0:
+                moment[:, j] = hi, lo
+            elif max(hi, -lo) >= np.abs(shear[:, j]).max():
+                shear[:, j] = hi, lo
+        return LoadEffects(self.points_m, moment, shear)
+
+
+def passage_extrema(structure, train, speed: float, points_m,
+                    samples_per_period: int = SAMPLES_PER_PERIOD, coarse: float = COARSE_SAMPLES) -> LoadEffects:
+    """The extrema of the moments and shears at ``points_m`` [m] over a passage of constant axle
+    loads at ``speed`` [m/s] (sweeps), located on the exact solution without building a history
+    (:class:`ExtremaPlan` keeps what does not change with the speed).
+
+    Window ``[0, t_end]`` of the deflection (:func:`~trainbridge.solvers.moving_loads.analysis_duration`).
+    Sine modes: the exact closed form; other shapes: the exact response to the cubic Hermite
+    interpolant in time of each mode's forcing, the step bounded so that the interpolation error
+    is :data:`FORCING_TOLERANCE` of the forcing. A first pass takes the exact values at every
+    event (an axle entering, leaving, or on a reading point or support: both sides) and
+    ``coarse`` samples per period of the fastest component; every interval whose cubic Hermite
+    interpolant of the exact values and slopes, widened by four times an estimate of its error,
+    can reach the extremes found is then sampled at ``samples_per_period`` per period and its
+    interior extrema are located by Newton iterations on the exact derivative
+    (:mod:`~trainbridge.solvers._force_kernels`). Every value is a value of the exact solution:
+    the extrema are never beyond the exact ones, and below them only by an extremum missed by
+    more than four times that estimate.
+
+    The result has two rows: the largest and the smallest value at each point; ``shear`` those of
+    the side with the larger ``|V|`` where a point is a support.
     """
-    fm = ForceModel.of(structure)
-    pts = np.atleast_1d(np.asarray(points_m, float))
+    return ExtremaPlan.of(structure, points_m).extrema(train, speed, samples_per_period, coarse)
+
+
+def _grid(t_end: float, h: float, events) -> tuple:
+    """Equal steps of at most ``h`` over ``[0, t_end]`` and the ``events`` inside, merged where
+    closer than 1e-9 h (the merged instant flagged as an event)."""
+    uniform = np.linspace(0.0, t_end, int(np.ceil(t_end / h)) + 1)
+    ev = events[(events > 0.0) & (events < t_end)]
+    t = np.concatenate([uniform, ev])
+    tag = np.concatenate([np.zeros(uniform.size, bool), np.ones(ev.size, bool)])
+    order = np.argsort(t, kind="stable")
+    t, tag = t[order], tag[order]
+    start = np.flatnonzero(np.concatenate([[True], np.diff(t) > 1e-9 * h]))
+    return np.ascontiguousarray(t[start]), np.maximum.reduceat(tag, start)
+
+
+def _interval_forcing(structure, t, speed, d, loads):
+    """Modal forcing ``f_i`` and its slope ``f_i'`` at the start and the end of every interval of
+    ``t`` (nt - 1, M), each with the axles on the deck in the interval's middle (one-sided at
+    events)."""
     L = float(structure.length)
-    om = np.asarray(structure.omegas, float)
-    periods = 2.0 * np.pi / om
-    t_end = (float(train.positions[-1]) + L) / speed + float(periods[0])
-    dt = float(periods.min()) / samples_per_period
-    t = np.linspace(0.0, t_end, int(np.ceil(t_end / dt)) + 1)
-    x, F = axle_forces(t, speed, train.positions, train.loads, None, L)
-    f = modal_forcing(structure, x, F)
-    q = first_order_hold(om, structure.dampings, t, f) - f / om[None, :] ** 2  # dynamic part
-    marks = np.unique(np.concatenate([pts, fm.influence.nodes]))
-    eps = 1e-7 * L / speed
-    te = ((marks[:, None] + np.asarray(train.positions, float)[None, :]) / speed).ravel()
-    te = np.concatenate([te - eps, te + eps])
-    te = te[(te > 0.0) & (te < t_end)]
-    qe = np.column_stack([np.interp(te, t, q[:, i]) for i in range(om.size)])
-    xe, Fe = axle_forces(te, speed, train.positions, train.loads, None, L)
-    tt_x = np.concatenate([x, xe])
-    tt_F = np.concatenate([F, Fe])
-    qq = np.concatenate([q, qe])
-    on = tt_F != 0.0
-    moment = np.zeros((qq.shape[0], pts.size))
-    shear = np.zeros_like(moment)
-    for j, p in enumerate(pts):
-        moment[:, j] = qq @ fm.modal_moments(np.array(p), -1) + _static(fm.influence.line(p, "moment"), tt_x, tt_F, on)
-        sides = (-1, 1) if np.isin(p, fm.influence.nodes[1:-1]) else ((1,) if p <= 0.0 else (-1,))
-        best = None
-        for side in sides:
-            v = qq @ fm.modal_shears(np.array(p), side) + _static(fm.influence.line(p, "shear", side), tt_x, tt_F, on)
-            best = v if best is None or np.abs(v).max() > np.abs(best).max() else best
-        shear[:, j] = best
-    return LoadEffects(pts, moment, shear)
+    tm = 0.5 * (t[1:] + t[:-1])
+    on = (speed * tm[:, None] - d[None, :] >= 0.0) & (speed * tm[:, None] - d[None, :] <= L)
+    rows, cols = np.nonzero(on)
+    inv_m = 1.0 / np.asarray(structure.modal_masses, float)
+    out = []
+    for tt in (t[:-1], t[1:]):
+        x = np.clip(speed * tt[rows] - d[cols], 0.0, L)
+        for shapes, factor in ((structure.shapes, 1.0), (structure.shape_slopes, speed)):
+            f = np.zeros((t.size - 1, structure.modes))
+            np.add.at(f, rows, shapes(x) * (factor * loads[cols])[:, None])
+            out.append(np.ascontiguousarray(f * inv_m[None, :]))
+    f0, fd0, f1, fd1 = out
+    return f0, fd0, f1, fd1

@@ -1,0 +1,450 @@
+"""numba kernel of the exact extrema of bending moments and shear forces in a passage of constant
+axle loads (:func:`trainbridge.solvers.forces.passage_extrema`).
+
+Output ``r`` (a moment or a shear at a reading point) by mode acceleration:
+``y_r(t) = sum_k P_k I_r(x_k(t)) + sum_i R[r, i] (q_i(t) - f_i(t) / omega_i^2)``, with ``I_r`` the
+static influence line, a cubic of the load position on every piece between breakpoints (supports
+and reading points), given as ``coef[r, b, 0:4]`` in ``u = (x - xb[b]) / ell[b]``.
+
+The time grid holds every event (an axle entering, leaving or crossing a breakpoint): inside an
+interval the static part is a cubic in time and each mode's forcing is smooth. Modal forcing of
+an interval (``kind``):
+
+* 0, sine modes ``sin(n_i pi x / L)``: ``f_i = A_i sin(Omega_i t) + B_i cos(Omega_i t)`` exactly,
+  the particular response harmonic (``alpha f + beta g``, ``g`` the forcing in quadrature);
+* 1, any shapes: the cubic Hermite interpolant of the exact ``f_i, f_i'`` at the ends of the
+  interval (given, one-sided at events), the particular response a cubic polynomial.
+
+Either way the state of every mode at any instant of an interval is the particular response plus
+the damped free vibration from the interval's start (exact under that forcing). Pass 1 advances
+the state over the grid, takes the exact values at both ends of every interval (one-sided: the
+static part of the interval's own pieces, so a shear jump at an event is seen from both sides)
+and stores the interior extrema proposed by the cubic Hermite interpolant of the exact values
+and slopes. Pass 2 takes every proposal that can reach the extreme samples within ``margin[r]``
+(four times an estimate of the Hermite error, module :mod:`~trainbridge.solvers.forces`) and
+locates it on the exact solution by Newton iterations on ``y' = 0`` (with the exact ``y''``),
+keeping every value it evaluates. Every value taken is a value of the exact solution.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ._compile import njit
+
+NEWTON_STEPS = 12
+"""Newton iterations at most per located extremum."""
+
+
+@njit(cache=True, inline="always", _nrt=False)
+def _on_range(t, speed, d, length):
+    """Axles ``lo <= k < hi`` on the deck at ``t`` (positions ``d`` non-decreasing)."""
+    n = d.size
+    lo, hi = 0, n
+    # hi: first axle not yet on (V t - d_k < 0); lo: first axle not yet off (V t - d_k <= L)
+    a, b = 0, n
+    while a < b:
+        m = (a + b) // 2
+        if speed * t - d[m] >= 0.0:
+            a = m + 1
+        else:
+            b = m
+    hi = a
+    a, b = 0, n
+    while a < b:
+        m = (a + b) // 2
+        if speed * t - d[m] > length:
+            a = m + 1
+        else:
+            b = m
+    lo = a
+    return lo, hi
+
+
+@njit(cache=True, inline="always", _nrt=False)
+def _piece(x, xb):
+    """Index of the piece ``[xb[b], xb[b + 1]]`` holding ``x``."""
+    nb = xb.size - 1
+    b = 0
+    while b < nb - 1 and x > xb[b + 1]:
+        b += 1
+    return b
+
+
+@njit(cache=True, inline="always", _nrt=False)
+def _sine_coefficients(lo, hi, d, loads, speed, Om, cm, A, B):
+    """``A_i, B_i`` of the forcing ``A sin(Omega t) + B cos(Omega t)`` of the axles ``lo..hi-1``."""
+    for i in range(Om.size):
+        a = 0.0
+        b = 0.0
+        for k in range(lo, hi):
+            ph = Om[i] * d[k] / speed
+            a += loads[k] * math.cos(ph)
+            b -= loads[k] * math.sin(ph)
+        A[i] = cm[i] * a
+        B[i] = cm[i] * b
+
+
+@njit(cache=True, inline="always", _nrt=False)
+def _cubic_particular(f0, fd0, f1, fd1, h, w, z, P, i):
+    """Forcing ``c0 + c1 tau + c2 tau^2 + c3 tau^3`` (cubic Hermite on ``[0, h]``) into ``P[i, 0:4]``
+    and its polynomial particular response into ``P[i, 4:8]``."""
+    s = (f1 - f0) / h
+    c0, c1 = f0, fd0
+    c2 = (3.0 * s - 2.0 * fd0 - fd1) / h
+    c3 = (fd0 + fd1 - 2.0 * s) / (h * h)
+    w2 = w * w
+    a3 = c3 / w2
+    a2 = (c2 - 6.0 * z * w * a3) / w2
+    a1 = (c1 - 4.0 * z * w * a2 - 6.0 * a3) / w2
+    a0 = (c0 - 2.0 * z * w * a1 - 2.0 * a2) / w2
+    P[i, 0], P[i, 1], P[i, 2], P[i, 3] = c0, c1, c2, c3
+    P[i, 4], P[i, 5], P[i, 6], P[i, 7] = a0, a1, a2, a3
+
+
+@njit(cache=True, inline="always", _nrt=False)
+def _mode_at(kind, i, T, tau, q0, qd0, w, z, Om, al, be, A, B, P, S):
+    # P: (M, 8) of the interval, row i read
+    """State of mode ``i`` at ``tau`` into the interval (absolute time ``T``) from ``(q0, qd0)`` at
+    its start: ``S[0:5] = q, q', f, f', f''``."""
+    if kind == 0:
+        s0, c0 = math.sin(Om * (T - tau)), math.cos(Om * (T - tau))
+        f0, g0 = A * s0 + B * c0, A * c0 - B * s0
+        s1, c1 = math.sin(Om * T), math.cos(Om * T)
+        f, g = A * s1 + B * c1, A * c1 - B * s1
+        qp0, qpd0 = al * f0 + be * g0, Om * (al * g0 - be * f0)
+        qp, qpd = al * f + be * g, Om * (al * g - be * f)
+        fd, fdd = Om * g, -Om * Om * f
+    else:
+        qp0, qpd0 = P[i, 4], P[i, 5]
+        qp = P[i, 4] + tau * (P[i, 5] + tau * (P[i, 6] + tau * P[i, 7]))
+        qpd = P[i, 5] + tau * (2.0 * P[i, 6] + tau * 3.0 * P[i, 7])
+        f = P[i, 0] + tau * (P[i, 1] + tau * (P[i, 2] + tau * P[i, 3]))
+        fd = P[i, 1] + tau * (2.0 * P[i, 2] + tau * 3.0 * P[i, 3])
+        fdd = 2.0 * P[i, 2] + 6.0 * tau * P[i, 3]
+    h0, hd0 = q0 - qp0, qd0 - qpd0
+    if tau == 0.0:
+        hh, hd = h0, hd0
+    else:
+        wd = w * math.sqrt(1.0 - z * z)
+        e = math.exp(-z * w * tau)
+        c, s = math.cos(wd * tau), math.sin(wd * tau)
+        hh = e * ((c + z * w / wd * s) * h0 + s / wd * hd0)
+        hd = e * (-w * w / wd * s * h0 + (c - z * w / wd * s) * hd0)
+    S[0] = qp + hh
+    S[1] = qpd + hd
+    S[2] = f
+    S[3] = fd
+    S[4] = fdd
+
+
+@njit(cache=True, inline="always", _nrt=False)
+def _static(t, tm, speed, d, loads, lo, hi, xb, ell, coef, r, out):
+    """Static part of output ``r`` at ``t`` and its first two time derivatives into ``out[0:3]``, each
+    axle on the piece it holds at ``tm`` (the interval's middle: one-sided at events)."""
+    s0 = 0.0
+    s1 = 0.0
+    s2 = 0.0
+    for k in range(lo, hi):
+        b = _piece(speed * tm - d[k], xb)
+        L = ell[b]
+        u = (speed * t - d[k] - xb[b]) / L
+        c0, c1, c2, c3 = coef[r, b, 0], coef[r, b, 1], coef[r, b, 2], coef[r, b, 3]
+        s0 += loads[k] * (c0 + u * (c1 + u * (c2 + u * c3)))
+        s1 += loads[k] * (c1 + u * (2.0 * c2 + u * 3.0 * c3)) / L
+        s2 += loads[k] * (2.0 * c2 + 6.0 * u * c3) / (L * L)
+    out[0] = s0
+    out[1] = speed * s1
+    out[2] = speed * speed * s2
+
+
+@njit(cache=True, _nrt=False)
+def _interval_forcing(kind, n, lo, hi, t, d, loads, speed, Om, cm, w, z, F0, Fd0, F1, Fd1, A, B, P):
+    """The forcing of interval ``n`` of every mode: ``A, B`` (sine) or ``P[i]`` (cubic)."""
+    if kind == 0:
+        _sine_coefficients(lo, hi, d, loads, speed, Om, cm, A, B)
+    else:
+        h = t[n + 1] - t[n]
+        for i in range(w.size):
+            _cubic_particular(F0[n, i], Fd0[n, i], F1[n, i], Fd1[n, i], h, w[i], z[i], P, i)
+
+
+@njit(cache=True, _nrt=False)
+def _outputs(kind, T, tau, tm, q, qd, n, speed, d, loads, lo, hi, w, z, Om, al, be, A, B, P, R, xb,
+             ell, coef, Y, S, st, q1, qd1):
+    """``Y[r, 0:3] = y, y', y''`` of every output at ``T`` (``tau`` into interval ``n``, which starts
+    from the state ``q[n], qd[n]``); the modal state there into ``q1, qd1``."""
+    M = w.size
+    for r in range(R.shape[0]):
+        Y[r, 0] = 0.0
+        Y[r, 1] = 0.0
+        Y[r, 2] = 0.0
+    for i in range(M):
+        _mode_at(kind, i, T, tau, q[n, i], qd[n, i], w[i], z[i], Om[i], al[i], be[i], A[i], B[i], P, S)
+        q1[i], qd1[i] = S[0], S[1]
+        qdd = S[2] - 2.0 * z[i] * w[i] * S[1] - w[i] * w[i] * S[0]
+        w2 = w[i] * w[i]
+        r0, r1, r2 = S[0] - S[2] / w2, S[1] - S[3] / w2, qdd - S[4] / w2
+        for r in range(R.shape[0]):
+            Y[r, 0] += R[r, i] * r0
+            Y[r, 1] += R[r, i] * r1
+            Y[r, 2] += R[r, i] * r2
+    for r in range(R.shape[0]):
+        _static(T, tm, speed, d, loads, lo, hi, xb, ell, coef, r, st)
+        Y[r, 0] += st[0]
+        Y[r, 1] += st[1]
+        Y[r, 2] += st[2]
+
+
+@njit(cache=True, inline="always", _nrt=False)
+def _hermite_proposals(h, y0, s0, y1, s1, prop):
+    """Interior stationary points of the cubic Hermite through ``(0, y0, s0)``, ``(h, y1, s1)``:
+    ``prop[j] = (tau, value, kind)`` (kind +1 maximum, -1 minimum); returns their number."""
+    # H'(tau) = s0 + 2 c2 tau + 3 c3 tau^2
+    sl = (y1 - y0) / h
+    c2 = (3.0 * sl - 2.0 * s0 - s1) / h
+    c3 = (s0 + s1 - 2.0 * sl) / (h * h)
+    a, b, c = 3.0 * c3, 2.0 * c2, s0
+    r0 = -1.0
+    r1 = -1.0
+    if abs(a) * h < 1e-14 * (abs(b) + abs(c) / h + 1e-300):
+        if b != 0.0:
+            r0 = -c / b
+    else:
+        disc = b * b - 4.0 * a * c
+        if disc >= 0.0:
+            sq = math.sqrt(disc)
+            qq = -0.5 * (b + (sq if b >= 0.0 else -sq))
+            if qq != 0.0:
+                r0 = qq / a
+                r1 = c / qq
+    m = 0
+    for tau in (r0, r1):
+        if 0.0 < tau < h:
+            curv = 2.0 * c2 + 6.0 * c3 * tau
+            prop[m, 0] = tau
+            prop[m, 1] = y0 + tau * (s0 + tau * (c2 + tau * c3))
+            prop[m, 2] = -1.0 if curv > 0.0 else 1.0
+            m += 1
+    return m
+
+
+@njit(cache=True, inline="always", _nrt=False)
+def _transition(w, z, h):
+    """Entries ``(p11, p12, p21, p22)`` of the damped oscillator's ``exp(A h)``."""
+    wd = w * math.sqrt(1.0 - z * z)
+    e = math.exp(-z * w * h)
+    c, s = math.cos(wd * h), math.sin(wd * h)
+    return e * (c + z * w / wd * s), e * s / wd, -e * w * w / wd * s, e * (c - z * w / wd * s)
+
+
+@njit(cache=True, _nrt=False)
+def _grid_pass(kind, t, event, speed, d, loads, length, w, z, Om, cm, al, be, F0, Fd0, F1, Fd1, R, xb,
+               ell, coef, q, qd, res, amp, env, A, B, P, E, Es, rot, st, Y0, Y1, sn, cn, prop):
+    """Pass 1: the modal state at every grid instant into ``q, qd``, the exact values at the ends of
+    every interval into ``res``, the largest and smallest value of the cubic Hermite interpolant of
+    each output over each interval into ``env[n, r, 0:2]``, the modes' amplitudes into ``amp``.
+    At an instant that is no event (``event[n]`` False) the outputs and their slopes are the same
+    from both sides: the end of one interval is the start of the next."""
+    nt = t.size
+    M = w.size
+    nr = R.shape[0]
+    for i in range(M):
+        sn[i] = 0.0
+        cn[i] = 1.0
+    h_std = t[1] - t[0]
+    for i in range(M):
+        Es[i, 0], Es[i, 1], Es[i, 2], Es[i, 3] = _transition(w[i], z[i], h_std)
+        rot[i, 0] = math.cos(Om[i] * h_std)
+        rot[i, 1] = math.sin(Om[i] * h_std)
+    plo, phi = -1, -1
+    for n in range(nt - 1):
+        h = t[n + 1] - t[n]
+        tm = 0.5 * (t[n] + t[n + 1])
+        lo, hi = _on_range(tm, speed, d, length)
+        if kind == 0:
+            if lo != plo or hi != phi:
+                _sine_coefficients(lo, hi, d, loads, speed, Om, cm, A, B)
+        else:
+            _interval_forcing(kind, n, lo, hi, t, d, loads, speed, Om, cm, w, z, F0, Fd0, F1, Fd1, A, B, P)
+        plo, phi = lo, hi
+        std = abs(h - h_std) <= 1e-12 * h_std
+        fresh = n == 0 or event[n]
+        for r in range(nr):
+            if fresh:
+                Y0[r, 0] = 0.0
+                Y0[r, 1] = 0.0
+            else:
+                Y0[r, 0] = Y1[r, 0]
+                Y0[r, 1] = Y1[r, 1]
+            Y1[r, 0] = 0.0
+            Y1[r, 1] = 0.0
+        for i in range(M):
+            if kind == 0:
+                f0, g0 = A[i] * sn[i] + B[i] * cn[i], A[i] * cn[i] - B[i] * sn[i]
+                if std and not event[n + 1]:
+                    s1 = sn[i] * rot[i, 0] + cn[i] * rot[i, 1]
+                    c1 = cn[i] * rot[i, 0] - sn[i] * rot[i, 1]
+                else:
+                    s1, c1 = math.sin(Om[i] * t[n + 1]), math.cos(Om[i] * t[n + 1])
+                sn[i], cn[i] = s1, c1
+                f1, g1 = A[i] * s1 + B[i] * c1, A[i] * c1 - B[i] * s1
+                fd0, fd1 = Om[i] * g0, Om[i] * g1
+                qp0, qpd0 = al[i] * f0 + be[i] * g0, Om[i] * (al[i] * g0 - be[i] * f0)
+                qp1, qpd1 = al[i] * f1 + be[i] * g1, Om[i] * (al[i] * g1 - be[i] * f1)
+            else:
+                f0, fd0, f1, fd1 = F0[n, i], Fd0[n, i], F1[n, i], Fd1[n, i]
+                qp0, qpd0 = P[i, 4], P[i, 5]
+                qp1 = P[i, 4] + h * (P[i, 5] + h * (P[i, 6] + h * P[i, 7]))
+                qpd1 = P[i, 5] + h * (2.0 * P[i, 6] + h * 3.0 * P[i, 7])
+            if std:
+                e0, e1, e2, e3 = Es[i, 0], Es[i, 1], Es[i, 2], Es[i, 3]
+            else:
+                e0, e1, e2, e3 = _transition(w[i], z[i], h)
+            h0, hd0 = q[n, i] - qp0, qd[n, i] - qpd0
+            q[n + 1, i] = qp1 + e0 * h0 + e1 * hd0
+            qd[n + 1, i] = qpd1 + e2 * h0 + e3 * hd0
+            w2 = w[i] * w[i]
+            a = abs(q[n, i]) + abs(qd[n, i]) / w[i] + 2.0 * (abs(f0) + abs(fd0) / max(w[i], Om[i])) / w2
+            amp[i] = max(amp[i], a)
+            r10, r11 = q[n + 1, i] - f1 / w2, qd[n + 1, i] - fd1 / w2
+            if fresh:
+                r00, r01 = q[n, i] - f0 / w2, qd[n, i] - fd0 / w2
+                for r in range(nr):
+                    Y0[r, 0] += R[r, i] * r00
+                    Y0[r, 1] += R[r, i] * r01
+            for r in range(nr):
+                Y1[r, 0] += R[r, i] * r10
+                Y1[r, 1] += R[r, i] * r11
+        for r in range(nr):
+            if fresh:
+                _static(t[n], tm, speed, d, loads, lo, hi, xb, ell, coef, r, st)
+                Y0[r, 0] += st[0]
+                Y0[r, 1] += st[1]
+            _static(t[n + 1], tm, speed, d, loads, lo, hi, xb, ell, coef, r, st)
+            Y1[r, 0] += st[0]
+            Y1[r, 1] += st[1]
+            res[r, 0] = max(res[r, 0], Y0[r, 0], Y1[r, 0])
+            res[r, 1] = min(res[r, 1], Y0[r, 0], Y1[r, 0])
+            m = _hermite_proposals(h, Y0[r, 0], Y0[r, 1], Y1[r, 0], Y1[r, 1], prop)
+            hi_, lo_ = max(Y0[r, 0], Y1[r, 0]), min(Y0[r, 0], Y1[r, 0])
+            for j in range(m):
+                hi_ = max(hi_, prop[j, 1])
+                lo_ = min(lo_, prop[j, 1])
+            env[n, r, 0] = hi_
+            env[n, r, 1] = lo_
+
+
+@njit(cache=True, _nrt=False)
+def _newton(kind, n, tau, h, tm, lo, hi, t, speed, d, loads, w, z, Om, al, be, A, B, P, R, xb, ell,
+            coef, q, qd, r, res, S, st, qe, qde, Ye):
+    """Newton iterations on ``y_r' = 0`` from ``tau`` inside ``[0, h]`` of interval ``n``, every
+    value evaluated (exact) into ``res[r]``."""
+    for _ in range(NEWTON_STEPS):
+        _outputs(kind, t[n] + tau, tau, tm, q, qd, n, speed, d, loads, lo, hi, w, z, Om, al, be, A,
+                 B, P, R, xb, ell, coef, Ye, S, st, qe, qde)
+        res[r, 0] = max(res[r, 0], Ye[r, 0])
+        res[r, 1] = min(res[r, 1], Ye[r, 0])
+        if Ye[r, 2] == 0.0:
+            return
+        new = min(max(tau - Ye[r, 1] / Ye[r, 2], 0.0), h)
+        if abs(new - tau) <= 1e-13 * h:
+            return
+        tau = new
+
+
+@njit(cache=True, _nrt=False)
+def _refine(kind, n, ns, t, speed, d, loads, length, w, z, Om, cm, al, be, F0, Fd0, F1, Fd1, R, xb,
+            ell, coef, q, qd, res, A, B, P, S, st, qe, qde, Ya, Yb, Ye, prop):
+    """Interval ``n`` in ``ns`` equal sub-intervals: exact values at their ends, and every interior
+    extremum the cubic Hermite of a sub-interval proposes located by :func:`_newton`."""
+    nr = R.shape[0]
+    tm = 0.5 * (t[n] + t[n + 1])
+    H = t[n + 1] - t[n]
+    lo, hi = _on_range(tm, speed, d, length)
+    _interval_forcing(kind, n, lo, hi, t, d, loads, speed, Om, cm, w, z, F0, Fd0, F1, Fd1, A, B, P)
+    _outputs(kind, t[n], 0.0, tm, q, qd, n, speed, d, loads, lo, hi, w, z, Om, al, be, A, B, P, R,
+             xb, ell, coef, Ya, S, st, qe, qde)
+    for j in range(ns):
+        ta = j * H / ns
+        tb = H if j == ns - 1 else (j + 1) * H / ns
+        _outputs(kind, t[n] + tb, tb, tm, q, qd, n, speed, d, loads, lo, hi, w, z, Om, al, be, A, B,
+                 P, R, xb, ell, coef, Yb, S, st, qe, qde)
+        for r in range(nr):
+            res[r, 0] = max(res[r, 0], Yb[r, 0])
+            res[r, 1] = min(res[r, 1], Yb[r, 0])
+            m = _hermite_proposals(tb - ta, Ya[r, 0], Ya[r, 1], Yb[r, 0], Yb[r, 1], prop)
+            for k in range(m):
+                _newton(kind, n, ta + prop[k, 0], H, tm, lo, hi, t, speed, d, loads, w, z, Om, al, be, A,
+                        B, P, R, xb, ell, coef, q, qd, r, res, S, st, qe, qde, Ye)
+        for r in range(nr):
+            Ya[r, 0] = Yb[r, 0]
+            Ya[r, 1] = Yb[r, 1]
+
+
+@njit(cache=True)
+def passage_extrema(kind, t, event, speed, d, loads, length, w, z, Om, cm, al, be, F0, Fd0, F1, Fd1, R,
+                    xb, ell, coef, wmax, absolute, spp, res):
+    """Largest and smallest value of every output over the passage into ``res[r, 0:2]``.
+
+    ``t``: the coarse grid (every event, flagged in ``event``, and samples); ``Om, cm, al, be``: sine
+    modes' driving frequencies, ``1 / M_i`` and particular coefficients (kind 0); ``F0, Fd0, F1,
+    Fd1`` (nt - 1, M): forcing and slope at the start and end of every interval (kind 1);
+    ``wmax[i]``: the fastest component of mode ``i`` [rad/s]; ``absolute[r]``: only ``|y_r|``
+    is wanted (shears). An interval is refined (``spp`` samples per period of the fastest
+    component, Newton on every Hermite proposal) where the extreme of its Hermite interpolant
+    plus four times the interpolation error estimate
+    ``sum_i |R[r, i]| amp_i min((wmax_i h)^4 / 384, 2 + wmax_i h / 2)`` (``amp_i``: the largest
+    dynamic amplitude of mode ``i`` found on the grid) reaches the extreme found so far.
+    Returns the number of intervals refined.
+    """
+    nt = t.size
+    M = w.size
+    nr = R.shape[0]
+    q = np.zeros((nt, M))
+    qd = np.zeros((nt, M))
+    A = np.zeros(M)
+    B = np.zeros(M)
+    P = np.zeros((M, 8))
+    S = np.zeros(5)
+    st = np.zeros(3)
+    amp = np.zeros(M)
+    env = np.zeros((nt - 1, nr, 2))
+    for r in range(nr):
+        res[r, 0] = -np.inf
+        res[r, 1] = np.inf
+    _grid_pass(kind, t, event, speed, d, loads, length, w, z, Om, cm, al, be, F0, Fd0, F1, Fd1, R, xb, ell,
+               coef, q, qd, res, amp, env, A, B, P, np.zeros((M, 4)), np.zeros((M, 4)), np.zeros((M, 2)), st,
+               np.zeros((nr, 2)), np.zeros((nr, 2)), np.zeros(M), np.ones(M), np.zeros((2, 3)))
+    qe = np.zeros(M)
+    qde = np.zeros(M)
+    Ya = np.zeros((nr, 3))
+    Yb = np.zeros((nr, 3))
+    Ye = np.zeros((nr, 3))
+    prop = np.zeros((2, 3))
+    fast = 0.0
+    for i in range(M):
+        fast = max(fast, wmax[i])
+    refined = 0
+    for n in range(nt - 1):
+        h = t[n + 1] - t[n]
+        need = False
+        for r in range(nr):
+            e = 0.0
+            for i in range(M):
+                x = wmax[i] * h
+                e += abs(R[r, i]) * amp[i] * min(x ** 4 / 384.0, 2.0 + 0.5 * x)
+            e = 4.0 * e + 1e-12 * (abs(res[r, 0]) + abs(res[r, 1]))
+            if absolute[r]:
+                top = max(res[r, 0], -res[r, 1])
+                need = need or env[n, r, 0] + e >= top or env[n, r, 1] - e <= -top
+            else:
+                need = need or env[n, r, 0] + e >= res[r, 0] or env[n, r, 1] - e <= res[r, 1]
+        if need:
+            ns = max(1, int(math.ceil(h * fast * spp / (2.0 * math.pi))))
+            _refine(kind, n, ns, t, speed, d, loads, length, w, z, Om, cm, al, be, F0, Fd0, F1, Fd1, R,
+                    xb, ell, coef, q, qd, res, A, B, P, S, st, qe, qde, Ya, Yb, Ye, prop)
+            refined += 1
+    return refined
