@@ -80,11 +80,11 @@ def add_to_rows(bridge, train, speeds, options, model, rows) -> list[dict]:
         return rows
     pts = reading_points(bridge, options)
     plan = extrema_plan(bridge, model, pts)
-    out = []
-    for speed, row in zip(speeds, rows):
-        eff = speed_effects(bridge, train, float(speed), model, options, pts, plan)
-        out.append({**row, **eff.row_fields()})
-    return out
+    if plan is not None and isinstance(train, AxleTrain):
+        effects = plan.sweep(train, speeds)
+    else:
+        effects = [speed_effects(bridge, train, float(s), model, options, pts) for s in speeds]
+    return [{**row, **eff.row_fields()} for row, eff in zip(rows, effects)]
 
 
 def extrema_plan(bridge, model, points_m):

@@ -37,6 +37,16 @@ from ._compile import njit
 NEWTON_STEPS = 12
 """Newton iterations at most per located extremum."""
 
+PROPOSAL_BAND = 0.05
+"""Hermite proposals of a refined interval are located when they lie within this fraction of the
+range (largest minus smallest value found) of the extreme found (the interpolant's error there,
+at most ``(2 pi / spp)^4 / 384`` of each mode's amplitude, is far smaller)."""
+
+RESOLVED = 1.6
+"""A mode enters the Hermite interpolant of an interval of length ``h`` where ``wmax_i h`` is at
+most this (about four samples a period: interpolation error at most ``1.6^4/384 = 1.7 %`` of its
+amplitude, counted in the bound); faster modes are bounded by their amplitude."""
+
 
 @njit(cache=True, inline="always", _nrt=False)
 def _on_range(t, speed, d, length):
@@ -105,59 +115,65 @@ def _cubic_particular(f0, fd0, f1, fd1, h, w, z, P, i):
 
 
 @njit(cache=True, inline="always", _nrt=False)
-def _mode_at(kind, i, T, tau, q0, qd0, w, z, Om, al, be, A, B, P, S):
-    # P: (M, 8) of the interval, row i read
-    """State of mode ``i`` at ``tau`` into the interval (absolute time ``T``) from ``(q0, qd0)`` at
-    its start: ``S[0:5] = q, q', f, f', f''``."""
+def _start(kind, T0, q, qd, n, Om, al, be, A, B, P, H0):
+    """The free vibration at the start ``T0`` of interval ``n`` (state minus the particular response)
+    of every mode into ``H0[i, 0:2]``."""
+    for i in range(H0.shape[0]):
+        if kind == 0:
+            s0, c0 = math.sin(Om[i] * T0), math.cos(Om[i] * T0)
+            f0, g0 = A[i] * s0 + B[i] * c0, A[i] * c0 - B[i] * s0
+            H0[i, 0] = q[n, i] - (al[i] * f0 + be[i] * g0)
+            H0[i, 1] = qd[n, i] - Om[i] * (al[i] * g0 - be[i] * f0)
+        else:
+            H0[i, 0] = q[n, i] - P[i, 4]
+            H0[i, 1] = qd[n, i] - P[i, 5]
+
+
+@njit(cache=True, inline="always", _nrt=False)
+def _mode_at(kind, i, T, tau, h0, hd0, w, z, Om, al, be, A, B, P, S):
+    """State of mode ``i`` at ``tau`` into an interval (absolute time ``T``) whose free vibration
+    starts at ``(h0, hd0)``: ``S[0:5] = q, q', f, f', f''`` (``P[i]``: the cubic forcing and
+    response, kind 1)."""
     if kind == 0:
-        s0, c0 = math.sin(Om * (T - tau)), math.cos(Om * (T - tau))
-        f0, g0 = A * s0 + B * c0, A * c0 - B * s0
         s1, c1 = math.sin(Om * T), math.cos(Om * T)
         f, g = A * s1 + B * c1, A * c1 - B * s1
-        qp0, qpd0 = al * f0 + be * g0, Om * (al * g0 - be * f0)
         qp, qpd = al * f + be * g, Om * (al * g - be * f)
         fd, fdd = Om * g, -Om * Om * f
     else:
-        qp0, qpd0 = P[i, 4], P[i, 5]
         qp = P[i, 4] + tau * (P[i, 5] + tau * (P[i, 6] + tau * P[i, 7]))
         qpd = P[i, 5] + tau * (2.0 * P[i, 6] + tau * 3.0 * P[i, 7])
         f = P[i, 0] + tau * (P[i, 1] + tau * (P[i, 2] + tau * P[i, 3]))
         fd = P[i, 1] + tau * (2.0 * P[i, 2] + tau * 3.0 * P[i, 3])
         fdd = 2.0 * P[i, 2] + 6.0 * tau * P[i, 3]
-    h0, hd0 = q0 - qp0, qd0 - qpd0
-    if tau == 0.0:
-        hh, hd = h0, hd0
-    else:
-        wd = w * math.sqrt(1.0 - z * z)
-        e = math.exp(-z * w * tau)
-        c, s = math.cos(wd * tau), math.sin(wd * tau)
-        hh = e * ((c + z * w / wd * s) * h0 + s / wd * hd0)
-        hd = e * (-w * w / wd * s * h0 + (c - z * w / wd * s) * hd0)
-    S[0] = qp + hh
-    S[1] = qpd + hd
+    e0, e1, e2, e3 = _transition(w, z, tau)
+    S[0] = qp + e0 * h0 + e1 * hd0
+    S[1] = qpd + e2 * h0 + e3 * hd0
     S[2] = f
     S[3] = fd
     S[4] = fdd
 
 
 @njit(cache=True, inline="always", _nrt=False)
-def _static(t, tm, speed, d, loads, lo, hi, xb, ell, coef, r, out):
-    """Static part of output ``r`` at ``t`` and its first two time derivatives into ``out[0:3]``, each
-    axle on the piece it holds at ``tm`` (the interval's middle: one-sided at events)."""
-    s0 = 0.0
-    s1 = 0.0
-    s2 = 0.0
+def _static(t, tm, speed, d, loads, lo, hi, xb, ell, coef, out):
+    """Static part of every output at ``t`` and its first two time derivatives into ``out[r, 0:3]``,
+    each axle on the piece it holds at ``tm`` (the interval's middle: one-sided at events)."""
+    nr = coef.shape[0]
+    for r in range(nr):
+        out[r, 0] = 0.0
+        out[r, 1] = 0.0
+        out[r, 2] = 0.0
     for k in range(lo, hi):
         b = _piece(speed * tm - d[k], xb)
-        L = ell[b]
-        u = (speed * t - d[k] - xb[b]) / L
-        c0, c1, c2, c3 = coef[r, b, 0], coef[r, b, 1], coef[r, b, 2], coef[r, b, 3]
-        s0 += loads[k] * (c0 + u * (c1 + u * (c2 + u * c3)))
-        s1 += loads[k] * (c1 + u * (2.0 * c2 + u * 3.0 * c3)) / L
-        s2 += loads[k] * (2.0 * c2 + 6.0 * u * c3) / (L * L)
-    out[0] = s0
-    out[1] = speed * s1
-    out[2] = speed * speed * s2
+        inv = 1.0 / ell[b]
+        u = (speed * t - d[k] - xb[b]) * inv
+        p0 = loads[k]
+        p1 = p0 * speed * inv
+        p2 = p1 * speed * inv
+        for r in range(nr):
+            c1, c2, c3 = coef[r, b, 1], coef[r, b, 2], coef[r, b, 3]
+            out[r, 0] += p0 * (coef[r, b, 0] + u * (c1 + u * (c2 + u * c3)))
+            out[r, 1] += p1 * (c1 + u * (2.0 * c2 + u * 3.0 * c3))
+            out[r, 2] += p2 * (2.0 * c2 + 6.0 * u * c3)
 
 
 @njit(cache=True, _nrt=False)
@@ -172,18 +188,17 @@ def _interval_forcing(kind, n, lo, hi, t, d, loads, speed, Om, cm, w, z, F0, Fd0
 
 
 @njit(cache=True, _nrt=False)
-def _outputs(kind, T, tau, tm, q, qd, n, speed, d, loads, lo, hi, w, z, Om, al, be, A, B, P, R, xb,
-             ell, coef, Y, S, st, q1, qd1):
-    """``Y[r, 0:3] = y, y', y''`` of every output at ``T`` (``tau`` into interval ``n``, which starts
-    from the state ``q[n], qd[n]``); the modal state there into ``q1, qd1``."""
+def _outputs(kind, T, tau, tm, H0, speed, d, loads, lo, hi, w, z, Om, al, be, A, B, P, R, xb, ell, coef,
+             Y, S, st):
+    """``Y[r, 0:3] = y, y', y''`` of every output at ``T`` (``tau`` into an interval whose free
+    vibration starts at ``H0``, :func:`_start`)."""
     M = w.size
     for r in range(R.shape[0]):
         Y[r, 0] = 0.0
         Y[r, 1] = 0.0
         Y[r, 2] = 0.0
     for i in range(M):
-        _mode_at(kind, i, T, tau, q[n, i], qd[n, i], w[i], z[i], Om[i], al[i], be[i], A[i], B[i], P, S)
-        q1[i], qd1[i] = S[0], S[1]
+        _mode_at(kind, i, T, tau, H0[i, 0], H0[i, 1], w[i], z[i], Om[i], al[i], be[i], A[i], B[i], P, S)
         qdd = S[2] - 2.0 * z[i] * w[i] * S[1] - w[i] * w[i] * S[0]
         w2 = w[i] * w[i]
         r0, r1, r2 = S[0] - S[2] / w2, S[1] - S[3] / w2, qdd - S[4] / w2
@@ -191,11 +206,11 @@ def _outputs(kind, T, tau, tm, q, qd, n, speed, d, loads, lo, hi, w, z, Om, al, 
             Y[r, 0] += R[r, i] * r0
             Y[r, 1] += R[r, i] * r1
             Y[r, 2] += R[r, i] * r2
+    _static(T, tm, speed, d, loads, lo, hi, xb, ell, coef, st)
     for r in range(R.shape[0]):
-        _static(T, tm, speed, d, loads, lo, hi, xb, ell, coef, r, st)
-        Y[r, 0] += st[0]
-        Y[r, 1] += st[1]
-        Y[r, 2] += st[2]
+        Y[r, 0] += st[r, 0]
+        Y[r, 1] += st[r, 1]
+        Y[r, 2] += st[r, 2]
 
 
 @njit(cache=True, inline="always", _nrt=False)
@@ -242,45 +257,66 @@ def _transition(w, z, h):
 
 @njit(cache=True, _nrt=False)
 def _grid_pass(kind, t, event, speed, d, loads, length, w, z, Om, cm, al, be, F0, Fd0, F1, Fd1, R, xb,
-               ell, coef, q, qd, res, amp, env, A, B, P, E, Es, rot, st, Y0, Y1, sn, cn, prop):
+               ell, coef, wmax, q, qd, res, env, A, B, P, Es, rot, rho, ap, inv_wd, Y0, Y1, Sp, err, sn, cn, prop):
     """Pass 1: the modal state at every grid instant into ``q, qd``, the exact values at the ends of
-    every interval into ``res``, the largest and smallest value of the cubic Hermite interpolant of
-    each output over each interval into ``env[n, r, 0:2]``, the modes' amplitudes into ``amp``.
-    At an instant that is no event (``event[n]`` False) the outputs and their slopes are the same
-    from both sides: the end of one interval is the start of the next."""
+    every interval into ``res``, and bounds of every output over every interval into ``env[n, r]``
+    (largest, smallest).
+
+    Bound of an interval of length ``h``: the cubic Hermite interpolant of the exact values and
+    slopes of the static part and of the modes with ``wmax_i h <= RESOLVED`` (its extremes),
+    widened by its interpolation error ``h^4/384 max|y^(4)|`` with
+    ``|R[r, i]| (omega_i^4 a_h + Omega_i^4 a_p)`` per mode (``a_h`` the envelope of the damped free
+    vibration at the start, ``a_p`` the amplitude of the forced part; the static part is a cubic
+    in time between events, interpolated exactly), and by ``|R[r, i]| (a_h + a_p)`` of the other
+    modes, left out of the interpolant. At an instant that is no event (``event[n]`` False) the
+    static part is the same from both sides."""
     nt = t.size
     M = w.size
     nr = R.shape[0]
     for i in range(M):
         sn[i] = 0.0
         cn[i] = 1.0
+        inv_wd[i] = 1.0 / (w[i] * math.sqrt(1.0 - z[i] * z[i]))
     h_std = t[1] - t[0]
     for i in range(M):
         Es[i, 0], Es[i, 1], Es[i, 2], Es[i, 3] = _transition(w[i], z[i], h_std)
         rot[i, 0] = math.cos(Om[i] * h_std)
         rot[i, 1] = math.sin(Om[i] * h_std)
+        if kind == 0:
+            rho[i] = math.sqrt((al[i] - 1.0 / (w[i] * w[i])) ** 2 + be[i] ** 2)
     plo, phi = -1, -1
+    lo, hi = 0, 0
     for n in range(nt - 1):
         h = t[n + 1] - t[n]
         tm = 0.5 * (t[n] + t[n + 1])
-        lo, hi = _on_range(tm, speed, d, length)
+        while hi < d.size and speed * tm - d[hi] >= 0.0:  # the axles on the deck (tm increases)
+            hi += 1
+        while lo < hi and speed * tm - d[lo] > length:
+            lo += 1
         if kind == 0:
             if lo != plo or hi != phi:
                 _sine_coefficients(lo, hi, d, loads, speed, Om, cm, A, B)
+                for i in range(M):  # amplitude of the forced part, and its fourth derivative
+                    ap[i, 0] = rho[i] * math.sqrt(A[i] * A[i] + B[i] * B[i])
+                    ap[i, 1] = Om[i] * Om[i] * Om[i] * Om[i] * ap[i, 0]
         else:
             _interval_forcing(kind, n, lo, hi, t, d, loads, speed, Om, cm, w, z, F0, Fd0, F1, Fd1, A, B, P)
+            for i in range(M):  # the forced part is a cubic in time: bounded by its coefficients
+                a_p = 0.0
+                hj = 1.0
+                for j in range(4):
+                    a_p += abs(P[i, 4 + j] - P[i, j] / (w[i] * w[i])) * hj
+                    hj *= h
+                ap[i, 0] = a_p
+                ap[i, 1] = 0.0
         plo, phi = lo, hi
         std = abs(h - h_std) <= 1e-12 * h_std
-        fresh = n == 0 or event[n]
+        h4 = h * h * h * h / 384.0
         for r in range(nr):
-            if fresh:
-                Y0[r, 0] = 0.0
-                Y0[r, 1] = 0.0
-            else:
-                Y0[r, 0] = Y1[r, 0]
-                Y0[r, 1] = Y1[r, 1]
-            Y1[r, 0] = 0.0
-            Y1[r, 1] = 0.0
+            for j in range(3):
+                Y0[r, j] = 0.0
+                Y1[r, j] = 0.0
+            err[r] = 0.0
         for i in range(M):
             if kind == 0:
                 f0, g0 = A[i] * sn[i] + B[i] * cn[i], A[i] * cn[i] - B[i] * sn[i]
@@ -306,45 +342,54 @@ def _grid_pass(kind, t, event, speed, d, loads, length, w, z, Om, cm, al, be, F0
             h0, hd0 = q[n, i] - qp0, qd[n, i] - qpd0
             q[n + 1, i] = qp1 + e0 * h0 + e1 * hd0
             qd[n + 1, i] = qpd1 + e2 * h0 + e3 * hd0
+            # envelope of the free vibration (|.|_1 >= |.|_2 of its two components)
+            a_h = abs(h0) + abs(hd0 + z[i] * w[i] * h0) * inv_wd[i]
             w2 = w[i] * w[i]
-            a = abs(q[n, i]) + abs(qd[n, i]) / w[i] + 2.0 * (abs(f0) + abs(fd0) / max(w[i], Om[i])) / w2
-            amp[i] = max(amp[i], a)
-            r10, r11 = q[n + 1, i] - f1 / w2, qd[n + 1, i] - fd1 / w2
-            if fresh:
-                r00, r01 = q[n, i] - f0 / w2, qd[n, i] - fd0 / w2
+            v0, s0 = q[n, i] - f0 / w2, qd[n, i] - fd0 / w2
+            v1, s1 = q[n + 1, i] - f1 / w2, qd[n + 1, i] - fd1 / w2
+            if wmax[i] * h <= RESOLVED:
+                e_mode = h4 * (w2 * w2 * a_h + ap[i, 1])
                 for r in range(nr):
-                    Y0[r, 0] += R[r, i] * r00
-                    Y0[r, 1] += R[r, i] * r01
+                    Y0[r, 1] += R[r, i] * v0
+                    Y0[r, 2] += R[r, i] * s0
+                    Y1[r, 1] += R[r, i] * v1
+                    Y1[r, 2] += R[r, i] * s1
+            else:
+                e_mode = a_h + ap[i, 0]
             for r in range(nr):
-                Y1[r, 0] += R[r, i] * r10
-                Y1[r, 1] += R[r, i] * r11
+                Y0[r, 0] += R[r, i] * v0
+                Y1[r, 0] += R[r, i] * v1
+                err[r] += abs(R[r, i]) * e_mode
+        if n == 0 or event[n]:
+            _static(t[n], tm, speed, d, loads, lo, hi, xb, ell, coef, Sp)
         for r in range(nr):
-            if fresh:
-                _static(t[n], tm, speed, d, loads, lo, hi, xb, ell, coef, r, st)
-                Y0[r, 0] += st[0]
-                Y0[r, 1] += st[1]
-            _static(t[n + 1], tm, speed, d, loads, lo, hi, xb, ell, coef, r, st)
-            Y1[r, 0] += st[0]
-            Y1[r, 1] += st[1]
+            Y0[r, 0] += Sp[r, 0]
+            Y0[r, 1] += Sp[r, 0]
+            Y0[r, 2] += Sp[r, 1]
+        _static(t[n + 1], tm, speed, d, loads, lo, hi, xb, ell, coef, Sp)
+        for r in range(nr):
+            Y1[r, 0] += Sp[r, 0]
+            Y1[r, 1] += Sp[r, 0]
+            Y1[r, 2] += Sp[r, 1]
             res[r, 0] = max(res[r, 0], Y0[r, 0], Y1[r, 0])
             res[r, 1] = min(res[r, 1], Y0[r, 0], Y1[r, 0])
-            m = _hermite_proposals(h, Y0[r, 0], Y0[r, 1], Y1[r, 0], Y1[r, 1], prop)
-            hi_, lo_ = max(Y0[r, 0], Y1[r, 0]), min(Y0[r, 0], Y1[r, 0])
+            m = _hermite_proposals(h, Y0[r, 1], Y0[r, 2], Y1[r, 1], Y1[r, 2], prop)
+            hi_, lo_ = max(Y0[r, 1], Y1[r, 1]), min(Y0[r, 1], Y1[r, 1])
             for j in range(m):
                 hi_ = max(hi_, prop[j, 1])
                 lo_ = min(lo_, prop[j, 1])
-            env[n, r, 0] = hi_
-            env[n, r, 1] = lo_
+            env[n, r, 0] = hi_ + err[r]
+            env[n, r, 1] = lo_ - err[r]
 
 
 @njit(cache=True, _nrt=False)
 def _newton(kind, n, tau, h, tm, lo, hi, t, speed, d, loads, w, z, Om, al, be, A, B, P, R, xb, ell,
-            coef, q, qd, r, res, S, st, qe, qde, Ye):
+            coef, H0, r, res, S, st, Ye):
     """Newton iterations on ``y_r' = 0`` from ``tau`` inside ``[0, h]`` of interval ``n``, every
     value evaluated (exact) into ``res[r]``."""
     for _ in range(NEWTON_STEPS):
-        _outputs(kind, t[n] + tau, tau, tm, q, qd, n, speed, d, loads, lo, hi, w, z, Om, al, be, A,
-                 B, P, R, xb, ell, coef, Ye, S, st, qe, qde)
+        _outputs(kind, t[n] + tau, tau, tm, H0, speed, d, loads, lo, hi, w, z, Om, al, be, A, B, P, R,
+                 xb, ell, coef, Ye, S, st)
         res[r, 0] = max(res[r, 0], Ye[r, 0])
         res[r, 1] = min(res[r, 1], Ye[r, 0])
         if Ye[r, 2] == 0.0:
@@ -357,28 +402,37 @@ def _newton(kind, n, tau, h, tm, lo, hi, t, speed, d, loads, w, z, Om, al, be, A
 
 @njit(cache=True, _nrt=False)
 def _refine(kind, n, ns, t, speed, d, loads, length, w, z, Om, cm, al, be, F0, Fd0, F1, Fd1, R, xb,
-            ell, coef, q, qd, res, A, B, P, S, st, qe, qde, Ya, Yb, Ye, prop):
+            ell, coef, q, qd, res, absolute, A, B, P, H0, S, st, Ya, Yb, Ye, prop):
     """Interval ``n`` in ``ns`` equal sub-intervals: exact values at their ends, and every interior
-    extremum the cubic Hermite of a sub-interval proposes located by :func:`_newton`."""
+    extremum the cubic Hermite of a sub-interval proposes within :data:`PROPOSAL_BAND` of the range
+    of the extremes found located by :func:`_newton`."""
     nr = R.shape[0]
     tm = 0.5 * (t[n] + t[n + 1])
     H = t[n + 1] - t[n]
     lo, hi = _on_range(tm, speed, d, length)
     _interval_forcing(kind, n, lo, hi, t, d, loads, speed, Om, cm, w, z, F0, Fd0, F1, Fd1, A, B, P)
-    _outputs(kind, t[n], 0.0, tm, q, qd, n, speed, d, loads, lo, hi, w, z, Om, al, be, A, B, P, R,
-             xb, ell, coef, Ya, S, st, qe, qde)
+    _start(kind, t[n], q, qd, n, Om, al, be, A, B, P, H0)
+    _outputs(kind, t[n], 0.0, tm, H0, speed, d, loads, lo, hi, w, z, Om, al, be, A, B, P, R, xb, ell,
+             coef, Ya, S, st)
     for j in range(ns):
         ta = j * H / ns
         tb = H if j == ns - 1 else (j + 1) * H / ns
-        _outputs(kind, t[n] + tb, tb, tm, q, qd, n, speed, d, loads, lo, hi, w, z, Om, al, be, A, B,
-                 P, R, xb, ell, coef, Yb, S, st, qe, qde)
+        _outputs(kind, t[n] + tb, tb, tm, H0, speed, d, loads, lo, hi, w, z, Om, al, be, A, B, P, R, xb,
+                 ell, coef, Yb, S, st)
         for r in range(nr):
             res[r, 0] = max(res[r, 0], Yb[r, 0])
             res[r, 1] = min(res[r, 1], Yb[r, 0])
+            band = PROPOSAL_BAND * (res[r, 0] - res[r, 1])
+            top, bottom = res[r, 0], res[r, 1]
+            if absolute[r]:
+                top = max(res[r, 0], -res[r, 1])
+                bottom = -top
             m = _hermite_proposals(tb - ta, Ya[r, 0], Ya[r, 1], Yb[r, 0], Yb[r, 1], prop)
             for k in range(m):
-                _newton(kind, n, ta + prop[k, 0], H, tm, lo, hi, t, speed, d, loads, w, z, Om, al, be, A,
-                        B, P, R, xb, ell, coef, q, qd, r, res, S, st, qe, qde, Ye)
+                if (prop[k, 2] > 0.0 and prop[k, 1] >= top - band) or (
+                        prop[k, 2] < 0.0 and prop[k, 1] <= bottom + band):
+                    _newton(kind, n, ta + prop[k, 0], H, tm, lo, hi, t, speed, d, loads, w, z, Om, al, be, A,
+                            B, P, R, xb, ell, coef, H0, r, res, S, st, Ye)
         for r in range(nr):
             Ya[r, 0] = Yb[r, 0]
             Ya[r, 1] = Yb[r, 1]
@@ -389,16 +443,13 @@ def passage_extrema(kind, t, event, speed, d, loads, length, w, z, Om, cm, al, b
                     xb, ell, coef, wmax, absolute, spp, res):
     """Largest and smallest value of every output over the passage into ``res[r, 0:2]``.
 
-    ``t``: the coarse grid (every event, flagged in ``event``, and samples); ``Om, cm, al, be``: sine
-    modes' driving frequencies, ``1 / M_i`` and particular coefficients (kind 0); ``F0, Fd0, F1,
-    Fd1`` (nt - 1, M): forcing and slope at the start and end of every interval (kind 1);
-    ``wmax[i]``: the fastest component of mode ``i`` [rad/s]; ``absolute[r]``: only ``|y_r|``
-    is wanted (shears). An interval is refined (``spp`` samples per period of the fastest
-    component, Newton on every Hermite proposal) where the extreme of its Hermite interpolant
-    plus four times the interpolation error estimate
-    ``sum_i |R[r, i]| amp_i min((wmax_i h)^4 / 384, 2 + wmax_i h / 2)`` (``amp_i``: the largest
-    dynamic amplitude of mode ``i`` found on the grid) reaches the extreme found so far.
-    Returns the number of intervals refined.
+    ``t``: the coarse grid (every event, flagged in ``event``, and samples of the slow modes);
+    ``Om, cm, al, be``: sine modes' driving frequencies, ``1 / M_i`` and particular coefficients
+    (kind 0); ``F0, Fd0, F1, Fd1`` (nt - 1, M): forcing and slope at the start and end of every
+    interval (kind 1); ``wmax[i]``: the fastest component of mode ``i`` [rad/s]; ``absolute[r]``:
+    only ``|y_r|`` is wanted (shears). Every interval whose bound (:func:`_grid_pass`) reaches the
+    extremes found so far is refined: ``spp`` samples per period of the fastest component and
+    Newton on every Hermite proposal (:func:`_refine`). Returns the number of intervals refined.
     """
     nt = t.size
     M = w.size
@@ -409,42 +460,86 @@ def passage_extrema(kind, t, event, speed, d, loads, length, w, z, Om, cm, al, b
     B = np.zeros(M)
     P = np.zeros((M, 8))
     S = np.zeros(5)
-    st = np.zeros(3)
-    amp = np.zeros(M)
+    st = np.zeros((nr, 3))
     env = np.zeros((nt - 1, nr, 2))
+    prop = np.zeros((2, 3))
     for r in range(nr):
         res[r, 0] = -np.inf
         res[r, 1] = np.inf
     _grid_pass(kind, t, event, speed, d, loads, length, w, z, Om, cm, al, be, F0, Fd0, F1, Fd1, R, xb, ell,
-               coef, q, qd, res, amp, env, A, B, P, np.zeros((M, 4)), np.zeros((M, 4)), np.zeros((M, 2)), st,
-               np.zeros((nr, 2)), np.zeros((nr, 2)), np.zeros(M), np.ones(M), np.zeros((2, 3)))
-    qe = np.zeros(M)
-    qde = np.zeros(M)
+               coef, wmax, q, qd, res, env, A, B, P, np.zeros((M, 4)), np.zeros((M, 2)), np.zeros(M),
+               np.zeros((M, 2)), np.zeros(M),
+               np.zeros((nr, 3)), np.zeros((nr, 3)), np.zeros((nr, 3)), np.zeros(nr), np.zeros(M), np.ones(M),
+               prop)
+    H0 = np.zeros((M, 2))
     Ya = np.zeros((nr, 3))
     Yb = np.zeros((nr, 3))
     Ye = np.zeros((nr, 3))
-    prop = np.zeros((2, 3))
     fast = 0.0
     for i in range(M):
         fast = max(fast, wmax[i])
     refined = 0
     for n in range(nt - 1):
-        h = t[n + 1] - t[n]
         need = False
         for r in range(nr):
-            e = 0.0
-            for i in range(M):
-                x = wmax[i] * h
-                e += abs(R[r, i]) * amp[i] * min(x ** 4 / 384.0, 2.0 + 0.5 * x)
-            e = 4.0 * e + 1e-12 * (abs(res[r, 0]) + abs(res[r, 1]))
             if absolute[r]:
                 top = max(res[r, 0], -res[r, 1])
-                need = need or env[n, r, 0] + e >= top or env[n, r, 1] - e <= -top
+                need = need or env[n, r, 0] >= top or env[n, r, 1] <= -top
             else:
-                need = need or env[n, r, 0] + e >= res[r, 0] or env[n, r, 1] - e <= res[r, 1]
+                need = need or env[n, r, 0] >= res[r, 0] or env[n, r, 1] <= res[r, 1]
         if need:
-            ns = max(1, int(math.ceil(h * fast * spp / (2.0 * math.pi))))
+            ns = max(1, int(math.ceil((t[n + 1] - t[n]) * fast * spp / (2.0 * math.pi))))
             _refine(kind, n, ns, t, speed, d, loads, length, w, z, Om, cm, al, be, F0, Fd0, F1, Fd1, R,
-                    xb, ell, coef, q, qd, res, A, B, P, S, st, qe, qde, Ya, Yb, Ye, prop)
+                    xb, ell, coef, q, qd, res, absolute, A, B, P, H0, S, st, Ya, Yb, Ye, prop)
             refined += 1
+    return refined
+
+
+@njit(cache=True)
+def event_grid(t_end, h, xb, d, speed):
+    """Equal steps of at most ``h`` over ``[0, t_end]`` and the events inside (axle ``k`` on the
+    breakpoint ``xb[b]`` at ``(xb[b] + d[k]) / V``), merged where closer than 1e-9 h (the merged
+    instant flagged as an event): ``(t, event)``."""
+    n_u = max(1, int(math.ceil(t_end / h)))
+    n_e = xb.size * d.size
+    t = np.empty(n_u + 1 + n_e)
+    tag = np.zeros(n_u + 1 + n_e, np.bool_)
+    for j in range(n_u + 1):
+        t[j] = t_end * j / n_u
+    m = n_u + 1
+    for b in range(xb.size):
+        for k in range(d.size):
+            te = (xb[b] + d[k]) / speed
+            if 0.0 < te < t_end:
+                t[m] = te
+                tag[m] = True
+                m += 1
+    order = np.argsort(t[:m], kind="mergesort")
+    out_t = np.empty(m)
+    out_e = np.zeros(m, np.bool_)
+    c = -1
+    for j in range(m):
+        tj = t[order[j]]
+        if c < 0 or tj - out_t[c] > 1e-9 * h:
+            c += 1
+            out_t[c] = tj
+        out_e[c] = out_e[c] or tag[order[j]]
+    return out_t[: c + 1], out_e[: c + 1]
+
+
+@njit(cache=True)
+def sine_sweep(speeds, t_ends, coarse, d, loads, length, W, Z, OM, cm, AL, BE, R, xb, ell, coef, absolute,
+               spp, out):
+    """:func:`passage_extrema` of sine modes at every speed into ``out[s]`` (per speed: detuned
+    ``W[s]``, ``Z[s]``, driving ``OM[s]``, particular ``AL[s], BE[s]``; the coarse step of
+    ``coarse`` samples per period of the first mode's fastest component). Returns the number of
+    intervals refined."""
+    M = cm.size
+    dummy = np.zeros((1, M))
+    refined = 0
+    for s in range(speeds.size):
+        wmax = np.maximum(W[s], OM[s])
+        t, ev = event_grid(t_ends[s], 2.0 * math.pi / (wmax[0] * coarse), xb, d, speeds[s])
+        refined += passage_extrema(0, t, ev, speeds[s], d, loads, length, W[s], Z[s], OM[s], cm, AL[s], BE[s],
+                                   dummy, dummy, dummy, dummy, R, xb, ell, coef, wmax, absolute, spp, out[s])
     return refined

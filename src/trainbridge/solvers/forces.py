@@ -346,8 +346,8 @@ SAMPLES_PER_PERIOD = 8
 """Samples per period of the fastest component where :func:`passage_extrema` refines (the grid of
 the Hermite proposals; the extrema themselves are located on the exact solution)."""
 
-COARSE_SAMPLES = 3.0
-"""Samples per period of the fastest component on the grid of the first pass of
+COARSE_SAMPLES = 6.0
+"""Samples per period of the first mode's fastest component on the grid of the first pass of
 :func:`passage_extrema` (besides the events), where every interval is bounded."""
 
 FORCING_TOLERANCE = 1e-8
@@ -415,38 +415,45 @@ class ExtremaPlan:
     def extrema(self, train, speed: float, samples_per_period: int = SAMPLES_PER_PERIOD,
                 coarse: float = COARSE_SAMPLES) -> LoadEffects:
         """:func:`passage_extrema` of ``train`` at ``speed`` [m/s]."""
+        return self.sweep(train, [speed], samples_per_period, coarse)[0]
+
+    def sweep(self, train, speeds, samples_per_period: int = SAMPLES_PER_PERIOD,
+              coarse: float = COARSE_SAMPLES) -> list[LoadEffects]:
+        """:func:`passage_extrema` of ``train`` at every speed [m/s] (sine modes: one kernel call)."""
         from . import _force_kernels as k
         from .moving_loads import _modal_constants, _particular, analysis_duration
 
         st = self.structure
         L = float(st.length)
-        V = float(speed)
+        v = np.atleast_1d(np.asarray(speeds, float))
         d = np.ascontiguousarray(train.positions, float)
         P = np.ascontiguousarray(train.loads, float)
         M = int(st.modes)
+        cm = 1.0 / np.asarray(st.modal_masses, float)
+        absolute = np.array([what == 1 for _, what in self.owner])
+        ell = np.ascontiguousarray(np.diff(self.xb))
+        t_ends = np.array([analysis_duration(st, train, float(s)) for s in v])
+        res = np.zeros((v.size, self.R.shape[0], 2))
         if self.sine:
-            w, z, Om = _modal_constants(st, V)
-            al, be = _particular(w, z, Om)
-            wmax = np.maximum(w, Om)
-            h_force = np.inf
+            W, Z, OM = (np.ascontiguousarray(a) for a in zip(*(_modal_constants(st, float(s)) for s in v)))
+            AL, BE = (np.ascontiguousarray(a) for a in zip(*(_particular(*x) for x in zip(W, Z, OM))))
+            k.sine_sweep(v, t_ends, float(coarse), d, P, L, W, Z, OM, cm, AL, BE, self.R, self.xb, ell,
+                         self.coef, absolute, int(samples_per_period), res)
         else:
             w, z = np.asarray(st.omegas, float), np.asarray(st.dampings, float)
-            wmax = np.maximum(w, self.k_modes * V)
-            h_force = (384.0 * FORCING_TOLERANCE) ** 0.25 / (float(self.k_modes.max()) * V)
-            Om = al = be = np.zeros(M)
-        t_end = analysis_duration(st, train, V)
-        h = min(2.0 * np.pi / (float(wmax.max()) * float(coarse)), h_force)
-        t, event = _grid(t_end, h, ((self.xb[:, None] + d[None, :]) / V).ravel())
-        if self.sine:
-            F0 = Fd0 = F1 = Fd1 = np.zeros((1, M))
-        else:
-            F0, Fd0, F1, Fd1 = _interval_forcing(st, t, V, d, P)
-        res = np.zeros((self.R.shape[0], 2))
-        absolute = np.array([what == 1 for _, what in self.owner])
-        k.passage_extrema(0 if self.sine else 1, t, event, V, d, P, L, *(np.ascontiguousarray(a, float) for a in (
-            w, z, Om, 1.0 / np.asarray(st.modal_masses, float), al, be)), F0, Fd0, F1, Fd1, self.R, self.xb,
-            np.ascontiguousarray(np.diff(self.xb)), self.coef, np.ascontiguousarray(wmax, float), absolute,
-            int(samples_per_period), res)
+            zero = np.zeros(M)
+            for j, V in enumerate(v):
+                wmax = np.maximum(w, self.k_modes * V)
+                h_force = (384.0 * FORCING_TOLERANCE) ** 0.25 / (float(self.k_modes.max()) * V)
+                h = min(2.0 * np.pi / (float(wmax[0]) * float(coarse)), h_force)
+                t, event = k.event_grid(float(t_ends[j]), h, self.xb, d, float(V))
+                F = _interval_forcing(st, t, float(V), d, P)
+                k.passage_extrema(1, t, event, float(V), d, P, L, w, z, zero, cm, zero, zero, *F, self.R,
+                                  self.xb, ell, self.coef, wmax, absolute, int(samples_per_period), res[j])
+        return [self._effects(r) for r in res]
+
+    def _effects(self, res) -> LoadEffects:
+        """The :class:`LoadEffects` (largest and smallest value per point) of the kernel's extrema."""
         n = self.points_m.size
         moment = np.zeros((2, n))
         shear = np.zeros((2, n))
@@ -481,19 +488,6 @@ def passage_extrema(structure, train, speed: float, points_m,
     the side with the larger ``|V|`` where a point is a support.
     """
     return ExtremaPlan.of(structure, points_m).extrema(train, speed, samples_per_period, coarse)
-
-
-def _grid(t_end: float, h: float, events) -> tuple:
-    """Equal steps of at most ``h`` over ``[0, t_end]`` and the ``events`` inside, merged where
-    closer than 1e-9 h (the merged instant flagged as an event)."""
-    uniform = np.linspace(0.0, t_end, int(np.ceil(t_end / h)) + 1)
-    ev = events[(events > 0.0) & (events < t_end)]
-    t = np.concatenate([uniform, ev])
-    tag = np.concatenate([np.zeros(uniform.size, bool), np.ones(ev.size, bool)])
-    order = np.argsort(t, kind="stable")
-    t, tag = t[order], tag[order]
-    start = np.flatnonzero(np.concatenate([[True], np.diff(t) > 1e-9 * h]))
-    return np.ascontiguousarray(t[start]), np.maximum.reduceat(tag, start)
 
 
 def _interval_forcing(structure, t, speed, d, loads):
