@@ -262,21 +262,26 @@ def test_run_rows_of_a_mode_file_deck(tmp_path, capsys, with_moments):
 
 
 def test_sweep_extrema_match_a_finely_sampled_history():
-    """The sweep's sampling for extrema (first-order hold on a grid of 1/20 of the highest
-    period, plus the instants an axle stands on a reading point) against the closed-form
-    modal coordinates on a 20001-point grid: within 1 % (measured 0.05-0.7 %)."""
+    """The sweep's exact extrema against the mode-acceleration history of the same passage on a
+    20001-point grid (first-order hold of the modal forcing): never below it beyond its own
+    error, above it by no more than its sampling gap (measured 1e-6 for the moments, 2e-3 for
+    the shear, whose jumps when an axle passes a reading point the grid does not hit)."""
     from trainbridge.solvers.forces import passage_extrema
     from trainbridge.trains.library import axle_train
 
     deck = ContinuousBeam([20.0, 20.0], 15000.0, EI, damping=0.02, modes=4)
     tr, v = axle_train("hslm-a5"), 300 / 3.6
     pts = [10.0, 20.0]
-    t = np.linspace(0.0, (tr.length + 40.0) / v + 1 / deck.frequencies[0], 20001)
+    t = np.linspace(0.0, (tr.length + 40.0) / v + 2 / deck.frequencies[0], 20001)
     fine = load_effects(deck, tr, v, t, pts)
     fast = passage_extrema(deck, tr, v, pts)
-    assert fast.moment.max(axis=0) == pytest.approx(fine.moment.max(axis=0), rel=1e-2)
-    assert fast.moment.min(axis=0) == pytest.approx(fine.moment.min(axis=0), rel=1e-2)
-    assert np.abs(fast.shear).max(axis=0) == pytest.approx(np.abs(fine.shear).max(axis=0), rel=1e-2)
+    top, bottom = fine.moment.max(axis=0), fine.moment.min(axis=0)
+    span = top - bottom
+    assert np.all(fast.moment[0] >= top - 1e-5 * span) and np.all(fast.moment[0] <= top + 1e-3 * span)
+    assert np.all(fast.moment[1] <= bottom + 1e-5 * span) and np.all(fast.moment[1] >= bottom - 1e-3 * span)
+    v_fine = np.abs(fine.shear).max(axis=0)
+    assert np.all(np.abs(fast.shear).max(axis=0) >= v_fine * (1 - 1e-5))
+    assert np.all(np.abs(fast.shear).max(axis=0) <= v_fine * (1 + 1e-2))
 
 
 def test_check_reports_the_moment_factor_beside_the_deflections():
@@ -317,8 +322,8 @@ def test_run_forces_switch(tmp_path, capsys, output, model, present, note):
 
 
 def test_run_rows_carry_load_effects_only_when_asked(tmp_path):
-    """Off by default (their cost is some hundred times a travelling-load passage on a sine
-    deck); `[output] forces = true` adds them, and the deflection rows do not change."""
+    """Off by default (they make a travelling-load sweep on a sine deck about five times
+    slower); `[output] forces = true` adds them, and the deflection rows do not change."""
     import tomllib
 
     import trainbridge as tb

@@ -8,12 +8,19 @@ part of the modes. Rows gain ``max_bending_moment`` and ``min_bending_moment``
 [N m, sagging positive] and ``max_shear_force`` [N, absolute], over the output
 points; histories gain ``bending_moment_Nm`` and ``shear_force_N`` at the first.
 
-A case of ``trainbridge run`` computes them by default wherever they exist (a
-simply supported or continuous deck, a model with time histories, one train);
-``[output] forces = false`` turns them off, ``true`` asks for them (and then a case
-where they do not exist says why). Structures without a beam model (modes from a
-file, decks with torsion) and models without histories give no load effects: the
-row keys are absent and :func:`unavailable` says why.
+A case of ``trainbridge run`` computes them when it asks for them (``[output] forces = true``,
+or a deck from a mode file with ``bridge.moment_file``): they make a travelling-load sweep of a
+simply supported span about five times slower (``benchmarks/bench_forces.py``). A case that asks
+for them where they do not exist is told why. Structures without a beam model (modes from a file
+without a moment file, decks with torsion) and models without histories give no load effects:
+the row keys are absent and :func:`unavailable` says why.
+
+Accuracy: in sweeps of constant loads (travelling loads) the extrema are located on the exact
+solution (:func:`~trainbridge.solvers.forces.passage_extrema`); the interaction models (SIM,
+DIM) give their contact forces at the passage's time steps, and their load effects are sampled
+there (modal part exact for forces linear between the steps; the static part's peaks, when an
+axle stands on a reading point, fall between steps: below the exact peaks by at most
+``sum P |dI/dx| V dt``, first order in the step ``dt``).
 """
 
 from __future__ import annotations

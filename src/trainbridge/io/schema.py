@@ -191,8 +191,8 @@ class Output(Table):
     eccentricity: number("line where displacement and acceleration are read (default the "
                          "train's)", "m") | None = None
     forces: flag("bending moments and shear forces at the reading point in the rows (default "
-                 "off: they cost about 30 ms a passage, some hundred times a travelling-load "
-                 "passage of a simply supported span)") | None = None
+                 "off: they make a travelling-load sweep of a simply supported span about five "
+                 "times slower)") | None = None
 
     @model_validator(mode="before")
     @classmethod

@@ -16,14 +16,15 @@ an interval (``kind``):
   interval (given, one-sided at events), the particular response a cubic polynomial.
 
 Either way the state of every mode at any instant of an interval is the particular response plus
-the damped free vibration from the interval's start (exact under that forcing). Pass 1 advances
-the state over the grid, takes the exact values at both ends of every interval (one-sided: the
-static part of the interval's own pieces, so a shear jump at an event is seen from both sides)
-and stores the interior extrema proposed by the cubic Hermite interpolant of the exact values
-and slopes. Pass 2 takes every proposal that can reach the extreme samples within ``margin[r]``
-(four times an estimate of the Hermite error, module :mod:`~trainbridge.solvers.forces`) and
-locates it on the exact solution by Newton iterations on ``y' = 0`` (with the exact ``y''``),
-keeping every value it evaluates. Every value taken is a value of the exact solution.
+the damped free vibration from the interval's start (exact under that forcing). Pass 1
+(:func:`_grid_pass`) advances the state over a grid of the first mode plus every event, takes
+the exact values at both ends of every interval (one-sided: the static part of the interval's
+own pieces, so a shear jump at an event is seen from both sides) and bounds every output over
+every interval. Pass 2 refines only the intervals whose bound reaches the extremes found
+(:func:`_refine`: samples per period of the fastest component, and the interior extrema the
+cubic Hermite interpolant of each sub-interval proposes located by Newton iterations on the
+exact ``y' = 0`` with the exact ``y''``, :func:`_newton`). Every value taken is a value of the
+exact solution. Damping below critical (``zeta < 1``) is assumed.
 """
 
 from __future__ import annotations

@@ -17,11 +17,13 @@ carries only the dynamic part ``q_i - f_i / omega_i^2 = -(q_i'' + 2 zeta_i omega
 q_i') / omega_i^2``, which falls off as ``1 / omega_i^2`` faster than the plain
 sum. Shear: the same with ``I_V`` and the modal shear ``v_i = m_i'``.
 
-Modal coordinates: the closed form of sine modes under constant loads
+Modal coordinates of histories: the closed form of sine modes under constant loads
 (:func:`~trainbridge.solvers.moving_loads.modal_history`); else the exact
 response of each mode to its forcing interpolated linearly between the samples
 of the time grid (first-order hold, ``scipy.signal.cont2discrete``), which is
-what the contact forces of an interaction model are known as.
+what the contact forces of an interaction model are known as. Extrema of sweeps
+of constant loads: :func:`passage_extrema`, located on the exact solution without a
+history (kernel :mod:`~trainbridge.solvers._force_kernels`).
 
 Conventions: SI units; loads, contact forces and deflections positive
 downward; bending moment positive sagging (``M = -EI w''``); shear
@@ -476,13 +478,13 @@ def passage_extrema(structure, train, speed: float, points_m,
     interpolant in time of each mode's forcing, the step bounded so that the interpolation error
     is :data:`FORCING_TOLERANCE` of the forcing. A first pass takes the exact values at every
     event (an axle entering, leaving, or on a reading point or support: both sides) and
-    ``coarse`` samples per period of the fastest component; every interval whose cubic Hermite
-    interpolant of the exact values and slopes, widened by four times an estimate of its error,
-    can reach the extremes found is then sampled at ``samples_per_period`` per period and its
-    interior extrema are located by Newton iterations on the exact derivative
-    (:mod:`~trainbridge.solvers._force_kernels`). Every value is a value of the exact solution:
-    the extrema are never beyond the exact ones, and below them only by an extremum missed by
-    more than four times that estimate.
+    ``coarse`` samples per period of the first mode's fastest component, and bounds every output
+    over every interval (:func:`~trainbridge.solvers._force_kernels._grid_pass`); the intervals
+    whose bound reaches the extremes found are sampled at ``samples_per_period`` per period of
+    the fastest component and their interior extrema located by Newton iterations on the exact
+    derivative. Every value is a value of the exact solution: the extrema are never beyond the
+    exact ones, and below them only by an extremum inside a refined interval that no cubic
+    Hermite interpolant of its samples proposes (docs/forces-and-fatigue.md).
 
     The result has two rows: the largest and the smallest value at each point; ``shear`` those of
     the side with the larger ``|V|`` where a point is a support.
