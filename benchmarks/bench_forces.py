@@ -8,13 +8,21 @@ trains every 1 km/h from 100 to 420 km/h: 3 210 passages) by :func:`trainbridge.
 warm-up (numba compilation or cache load); best CPU (process) time of each, their ratio, and the
 time per passage of the load effects alone (moments and shears at midspan: exact extrema of
 :func:`trainbridge.solvers.forces.passage_extrema`).
+
+``--old REV`` also runs the ``passage_extrema`` of ``src/trainbridge/solvers/forces.py`` at the git
+revision ``REV`` (read with ``git show``; the sampled extrema before the exact ones) against the
+current one, alternated in this process, on every tenth speed: CPU time per passage of each and
+how far the old extrema fall below the exact ones.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import subprocess
+import sys
 import time
+import types
 
 import numpy as np
 
@@ -25,6 +33,7 @@ from trainbridge.options import AnalysisOptions
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--old", metavar="REV", help="also time the passage_extrema of this git revision")
     args = ap.parse_args()
     bridge = tb.Bridge(span=25.0, mass_per_length=22000.0, frequency=6.0, damping=0.01, modes=3)
     speeds = np.arange(100, 421) / 3.6
@@ -48,6 +57,42 @@ def main() -> None:
     top = max(rows, key=lambda r: r["max_bending_moment"])
     print(f"  largest midspan moment {top['max_bending_moment'] / 1e6:.3f} MN m ({top['train']}, "
           f"{top['speed_kmh']:.0f} km/h); largest |V| {max(r['max_shear_force'] for r in rows) / 1e3:.1f} kN")
+    if args.old:
+        old_against_new(bridge, speeds[::10], args.old)
+
+
+def old_against_new(bridge, speeds, rev) -> None:
+    """CPU time per passage and the shortfall of the old ``passage_extrema`` against the new one."""
+    from trainbridge.solvers import forces
+    from trainbridge.trains.library import axle_train
+
+    src = subprocess.run(["git", "show", f"{rev}:src/trainbridge/solvers/forces.py"], check=True,
+                         capture_output=True, text=True, cwd=os.path.dirname(os.path.abspath(__file__))).stdout
+    old = types.ModuleType("trainbridge.solvers._forces_old")
+    old.__package__ = "trainbridge.solvers"
+    sys.modules[old.__name__] = old  # the dataclasses of the old module look themselves up there
+    exec(compile(src, f"{rev}:forces.py", "exec"), old.__dict__)
+    trains = [axle_train(f"hslm-a{i}") for i in range(1, 11)]
+    plan = forces.ExtremaPlan.of(bridge, [12.5])
+    cpu = {"old": 0.0, "new": 0.0}
+    worst = {"max M": 0.0, "min M": 0.0, "max |V|": 0.0}
+    n = 0
+    for tr in trains:
+        for v in speeds:
+            c0 = time.process_time()
+            a = old.passage_extrema(bridge, tr, float(v), [12.5])
+            cpu["old"] += time.process_time() - c0
+            c0 = time.process_time()
+            b = plan.extrema(tr, float(v))
+            cpu["new"] += time.process_time() - c0
+            n += 1
+            for key, x, y in (("max M", a.moment.max(), b.moment.max()), ("min M", -a.moment.min(), -b.moment.min()),
+                              ("max |V|", np.abs(a.shear).max(), np.abs(b.shear).max())):
+                worst[key] = min(worst[key], x / y - 1.0)
+    print(f"old ({rev}) against new passage_extrema, {n} passages, load average {os.getloadavg()[0]:.2f}:")
+    print(f"  CPU per passage: old {1e3 * cpu['old'] / n:.3f} ms, new {1e3 * cpu['new'] / n:.3f} ms "
+          f"(ratio {cpu['old'] / cpu['new']:.0f})")
+    print("  old below the exact extrema by at most: " + ", ".join(f"{k} {-100 * w:.3f} %" for k, w in worst.items()))
 
 
 if __name__ == "__main__":

@@ -86,12 +86,16 @@ def add_to_rows(bridge, train, speeds, options, model, rows) -> list[dict]:
     if unavailable(bridge, model) is not None:
         return rows
     pts = reading_points(bridge, options)
-    plan = extrema_plan(bridge, model, pts)
-    if plan is not None and isinstance(train, AxleTrain):
-        effects = plan.sweep(train, speeds)
-    else:
-        effects = [speed_effects(bridge, train, float(s), model, options, pts) for s in speeds]
+    effects = sweep_effects(bridge, train, speeds, model, options, pts, extrema_plan(bridge, model, pts))
     return [{**row, **eff.row_fields()} for row, eff in zip(rows, effects)]
+
+
+def sweep_effects(bridge, train, speeds, model, options, points_m, plan=None) -> list:
+    """:func:`speed_effects` at every speed [m/s] (constant loads: one
+    :meth:`~trainbridge.solvers.forces.ExtremaPlan.sweep`)."""
+    if plan is not None and isinstance(train, AxleTrain):
+        return plan.sweep(train, speeds)
+    return [speed_effects(bridge, train, float(s), model, options, points_m) for s in speeds]
 
 
 def extrema_plan(bridge, model, points_m):
@@ -171,8 +175,7 @@ def check_load_effects(bridge, trains, speeds, model, options, phi_static,
     for tr in trains:
         st = static_crawl(bridge, tr, allx)
         static[tr.name] = st
-        for speed in v:
-            eff = speed_effects(bridge, tr, float(speed), get_model(model), opts, allx, plan)
+        for speed, eff in zip(v, sweep_effects(bridge, tr, v, get_model(model), opts, allx, plan)):
             col = 0
             for kind in kinds:
                 n = len(pts[kind])

@@ -343,8 +343,8 @@ def _grid_pass(kind, t, event, speed, d, loads, length, w, z, Om, cm, al, be, F0
             h0, hd0 = q[n, i] - qp0, qd[n, i] - qpd0
             q[n + 1, i] = qp1 + e0 * h0 + e1 * hd0
             qd[n + 1, i] = qpd1 + e2 * h0 + e3 * hd0
-            # envelope of the free vibration (|.|_1 >= |.|_2 of its two components)
-            a_h = abs(h0) + abs(hd0 + z[i] * w[i] * h0) * inv_wd[i]
+            # envelope of the damped free vibration e^(-sigma t) (C1 cos + C2 sin): |C|
+            a_h = math.sqrt(h0 * h0 + ((hd0 + z[i] * w[i] * h0) * inv_wd[i]) ** 2)
             w2 = w[i] * w[i]
             v0, s0 = q[n, i] - f0 / w2, qd[n, i] - fd0 / w2
             v1, s1 = q[n + 1, i] - f1 / w2, qd[n + 1, i] - fd1 / w2

@@ -423,7 +423,7 @@ class ExtremaPlan:
               coarse: float = COARSE_SAMPLES) -> list[LoadEffects]:
         """:func:`passage_extrema` of ``train`` at every speed [m/s] (sine modes: one kernel call)."""
         from . import _force_kernels as k
-        from .moving_loads import _modal_constants, _particular, analysis_duration
+        from .moving_loads import _particular, analysis_duration
 
         st = self.structure
         L = float(st.length)
@@ -437,8 +437,8 @@ class ExtremaPlan:
         t_ends = np.array([analysis_duration(st, train, float(s)) for s in v])
         res = np.zeros((v.size, self.R.shape[0], 2))
         if self.sine:
-            W, Z, OM = (np.ascontiguousarray(a) for a in zip(*(_modal_constants(st, float(s)) for s in v)))
-            AL, BE = (np.ascontiguousarray(a) for a in zip(*(_particular(*x) for x in zip(W, Z, OM))))
+            W, Z, OM = _sine_constants(st, v)
+            AL, BE = (np.ascontiguousarray(a) for a in _particular(W, Z, OM))
             k.sine_sweep(v, t_ends, float(coarse), d, P, L, W, Z, OM, cm, AL, BE, self.R, self.xb, ell,
                          self.coef, absolute, int(samples_per_period), res)
         else:
@@ -490,6 +490,22 @@ def passage_extrema(structure, train, speed: float, points_m,
     the side with the larger ``|V|`` where a point is a support.
     """
     return ExtremaPlan.of(structure, points_m).extrema(train, speed, samples_per_period, coarse)
+
+
+def _sine_constants(structure, speeds) -> tuple:
+    """``omega``, ``zeta`` and the driving ``Omega = i pi V / L`` of sine modes at every speed,
+    shape ``(n_speeds, M)``; the speeds of an undamped resonance take the detuned constants of
+    :func:`~trainbridge.solvers.moving_loads._modal_constants`."""
+    from .moving_loads import _DETUNE, _modal_constants
+
+    M = int(structure.modes)
+    w = np.broadcast_to(np.asarray(structure.omegas, float), (speeds.size, M)).copy()
+    z = np.broadcast_to(np.asarray(structure.dampings, float), (speeds.size, M)).copy()
+    W = np.outer(speeds, np.arange(1, M + 1) * np.pi / float(structure.sine_span))
+    den = (w**2 - W**2) ** 2 + (2 * z * w * W) ** 2
+    for j in np.flatnonzero(np.any(den < (2 * _DETUNE * w**2) ** 2, axis=1)):
+        w[j], z[j], W[j] = _modal_constants(structure, float(speeds[j]))
+    return w, z, W
 
 
 def _interval_forcing(structure, t, speed, d, loads):
