@@ -177,15 +177,66 @@ def _static(t, tm, speed, d, loads, lo, hi, xb, ell, coef, out):
             out[r, 2] += p2 * (2.0 * c2 + 6.0 * u * c3)
 
 
+@njit(cache=True, inline="always", _nrt=False)
+def _table_at(x, s, tab, M, F, col, factor):
+    """``F[i, col] += factor phi_i(x) / M_i`` and ``F[i, col + 1] += factor phi_i'(x) / M_i`` from the
+    quintic Hermite shape table ``tab`` (the arrays of
+    :class:`~trainbridge.solvers.moving_loads.ShapeTable`, in order) on its segment ``s``."""
+    seg_a, seg_dx, seg_n, seg_off = tab[0], tab[2], tab[3], tab[4]
+    phi, dphi, ddphi = tab[5], tab[6], tab[7]
+    dx = seg_dx[s]
+    c = min(max(int((x - seg_a[s]) / dx), 0), seg_n[s] - 1)
+    u = (x - seg_a[s]) / dx - c
+    j = seg_off[s] + c
+    u2 = u * u
+    u3 = u2 * u
+    u4 = u3 * u
+    u5 = u4 * u
+    h0 = 1.0 - 10.0 * u3 + 15.0 * u4 - 6.0 * u5
+    h1 = u - 6.0 * u3 + 8.0 * u4 - 3.0 * u5
+    h2 = 0.5 * (u2 - 3.0 * u3 + 3.0 * u4 - u5)
+    h3 = 10.0 * u3 - 15.0 * u4 + 6.0 * u5
+    h4 = -4.0 * u3 + 7.0 * u4 - 3.0 * u5
+    h5 = 0.5 * (u3 - 2.0 * u4 + u5)
+    g0 = -30.0 * u2 + 60.0 * u3 - 30.0 * u4
+    g1 = 1.0 - 18.0 * u2 + 32.0 * u3 - 15.0 * u4
+    g2 = 0.5 * (2.0 * u - 9.0 * u2 + 12.0 * u3 - 5.0 * u4)
+    g4 = -12.0 * u2 + 28.0 * u3 - 15.0 * u4
+    g5 = 0.5 * (3.0 * u2 - 8.0 * u3 + 5.0 * u4)
+    for i in range(M):
+        y0, y1 = phi[j, i], phi[j + 1, i]
+        m0, m1 = dphi[j, i] * dx, dphi[j + 1, i] * dx
+        k0, k1 = ddphi[j, i] * dx * dx, ddphi[j + 1, i] * dx * dx
+        F[i, col] += factor * (y0 * h0 + m0 * h1 + k0 * h2 + y1 * h3 + m1 * h4 + k1 * h5)
+        F[i, col + 1] += factor * (y0 * g0 + m0 * g1 + k0 * g2 - y1 * g0 + m1 * g4 + k1 * g5) / dx
+
+
 @njit(cache=True, _nrt=False)
-def _interval_forcing(kind, n, lo, hi, t, d, loads, speed, Om, cm, w, z, F0, Fd0, F1, Fd1, A, B, P):
-    """The forcing of interval ``n`` of every mode: ``A, B`` (sine) or ``P[i]`` (cubic)."""
+def _interval_forcing(kind, n, lo, hi, t, d, loads, speed, Om, cm, w, z, tab, Fa, A, B, P):
+    """The forcing of interval ``n`` of every mode: ``A, B`` (sine) or, any shapes, its values and
+    slopes at both ends into ``Fa[i, 0:4]`` (each axle read on the segment it holds in the
+    interval's middle) and the cubic forcing and response into ``P[i]``."""
     if kind == 0:
         _sine_coefficients(lo, hi, d, loads, speed, Om, cm, A, B)
-    else:
-        h = t[n + 1] - t[n]
-        for i in range(w.size):
-            _cubic_particular(F0[n, i], Fd0[n, i], F1[n, i], Fd1[n, i], h, w[i], z[i], P, i)
+        return
+    M = w.size
+    seg_b = tab[1]
+    for i in range(M):
+        for c in range(4):
+            Fa[i, c] = 0.0
+    tm = 0.5 * (t[n] + t[n + 1])
+    for k in range(lo, hi):
+        xm = speed * tm - d[k]
+        s = 0
+        while s < seg_b.size - 1 and xm > seg_b[s]:
+            s += 1
+        _table_at(speed * t[n] - d[k], s, tab, M, Fa, 0, loads[k])
+        _table_at(speed * t[n + 1] - d[k], s, tab, M, Fa, 2, loads[k])
+    h = t[n + 1] - t[n]
+    for i in range(M):
+        Fa[i, 1] *= speed
+        Fa[i, 3] *= speed
+        _cubic_particular(Fa[i, 0], Fa[i, 1], Fa[i, 2], Fa[i, 3], h, w[i], z[i], P, i)
 
 
 @njit(cache=True, _nrt=False)
@@ -257,7 +308,7 @@ def _transition(w, z, h):
 
 
 @njit(cache=True, _nrt=False)
-def _grid_pass(kind, t, event, speed, d, loads, length, w, z, Om, cm, al, be, F0, Fd0, F1, Fd1, R, xb,
+def _grid_pass(kind, t, event, speed, d, loads, length, w, z, Om, cm, al, be, tab, Fa, R, xb,
                ell, coef, wmax, q, qd, res, env, A, B, P, Es, rot, rho, ap, inv_wd, Y0, Y1, Sp, err, sn, cn, prop):
     """Pass 1: the modal state at every grid instant into ``q, qd``, the exact values at the ends of
     every interval into ``res``, and bounds of every output over every interval into ``env[n, r]``
@@ -301,7 +352,7 @@ def _grid_pass(kind, t, event, speed, d, loads, length, w, z, Om, cm, al, be, F0
                     ap[i, 0] = rho[i] * math.sqrt(A[i] * A[i] + B[i] * B[i])
                     ap[i, 1] = Om[i] * Om[i] * Om[i] * Om[i] * ap[i, 0]
         else:
-            _interval_forcing(kind, n, lo, hi, t, d, loads, speed, Om, cm, w, z, F0, Fd0, F1, Fd1, A, B, P)
+            _interval_forcing(kind, n, lo, hi, t, d, loads, speed, Om, cm, w, z, tab, Fa, A, B, P)
             for i in range(M):  # the forced part is a cubic in time: bounded by its coefficients
                 a_p = 0.0
                 hj = 1.0
@@ -332,7 +383,7 @@ def _grid_pass(kind, t, event, speed, d, loads, length, w, z, Om, cm, al, be, F0
                 qp0, qpd0 = al[i] * f0 + be[i] * g0, Om[i] * (al[i] * g0 - be[i] * f0)
                 qp1, qpd1 = al[i] * f1 + be[i] * g1, Om[i] * (al[i] * g1 - be[i] * f1)
             else:
-                f0, fd0, f1, fd1 = F0[n, i], Fd0[n, i], F1[n, i], Fd1[n, i]
+                f0, fd0, f1, fd1 = Fa[i, 0], Fa[i, 1], Fa[i, 2], Fa[i, 3]
                 qp0, qpd0 = P[i, 4], P[i, 5]
                 qp1 = P[i, 4] + h * (P[i, 5] + h * (P[i, 6] + h * P[i, 7]))
                 qpd1 = P[i, 5] + h * (2.0 * P[i, 6] + h * 3.0 * P[i, 7])
@@ -402,7 +453,7 @@ def _newton(kind, n, tau, h, tm, lo, hi, t, speed, d, loads, w, z, Om, al, be, A
 
 
 @njit(cache=True, _nrt=False)
-def _refine(kind, n, ns, t, speed, d, loads, length, w, z, Om, cm, al, be, F0, Fd0, F1, Fd1, R, xb,
+def _refine(kind, n, ns, t, speed, d, loads, length, w, z, Om, cm, al, be, tab, Fa, R, xb,
             ell, coef, q, qd, res, absolute, A, B, P, H0, S, st, Ya, Yb, Ye, prop):
     """Interval ``n`` in ``ns`` equal sub-intervals: exact values at their ends, and every interior
     extremum the cubic Hermite of a sub-interval proposes within :data:`PROPOSAL_BAND` of the range
@@ -411,7 +462,7 @@ def _refine(kind, n, ns, t, speed, d, loads, length, w, z, Om, cm, al, be, F0, F
     tm = 0.5 * (t[n] + t[n + 1])
     H = t[n + 1] - t[n]
     lo, hi = _on_range(tm, speed, d, length)
-    _interval_forcing(kind, n, lo, hi, t, d, loads, speed, Om, cm, w, z, F0, Fd0, F1, Fd1, A, B, P)
+    _interval_forcing(kind, n, lo, hi, t, d, loads, speed, Om, cm, w, z, tab, Fa, A, B, P)
     _start(kind, t[n], q, qd, n, Om, al, be, A, B, P, H0)
     _outputs(kind, t[n], 0.0, tm, H0, speed, d, loads, lo, hi, w, z, Om, al, be, A, B, P, R, xb, ell,
              coef, Ya, S, st)
@@ -440,17 +491,18 @@ def _refine(kind, n, ns, t, speed, d, loads, length, w, z, Om, cm, al, be, F0, F
 
 
 @njit(cache=True)
-def passage_extrema(kind, t, event, speed, d, loads, length, w, z, Om, cm, al, be, F0, Fd0, F1, Fd1, R,
+def passage_extrema(kind, t, event, speed, d, loads, length, w, z, Om, cm, al, be, tab, R,
                     xb, ell, coef, wmax, absolute, spp, res):
     """Largest and smallest value of every output over the passage into ``res[r, 0:2]``.
 
     ``t``: the coarse grid (every event, flagged in ``event``, and samples of the slow modes);
     ``Om, cm, al, be``: sine modes' driving frequencies, ``1 / M_i`` and particular coefficients
-    (kind 0); ``F0, Fd0, F1, Fd1`` (nt - 1, M): forcing and slope at the start and end of every
-    interval (kind 1); ``wmax[i]``: the fastest component of mode ``i`` [rad/s]; ``absolute[r]``:
-    only ``|y_r|`` is wanted (shears). Every interval whose bound (:func:`_grid_pass`) reaches the
-    extremes found so far is refined: ``spp`` samples per period of the fastest component and
-    Newton on every Hermite proposal (:func:`_refine`). Returns the number of intervals refined.
+    (kind 0); ``tab``: the arrays of the shape table
+    (:class:`~trainbridge.solvers.moving_loads.ShapeTable`, kind 1); ``wmax[i]``: the fastest
+    component of mode ``i`` [rad/s]; ``absolute[r]``: only ``|y_r|`` is wanted (shears). Every
+    interval whose bound (:func:`_grid_pass`) reaches the extremes found so far is refined: ``spp``
+    samples per period of the fastest component and Newton on every Hermite proposal
+    (:func:`_refine`). Returns the number of intervals refined.
     """
     nt = t.size
     M = w.size
@@ -460,6 +512,7 @@ def passage_extrema(kind, t, event, speed, d, loads, length, w, z, Om, cm, al, b
     A = np.zeros(M)
     B = np.zeros(M)
     P = np.zeros((M, 8))
+    Fa = np.zeros((M, 4))
     S = np.zeros(5)
     st = np.zeros((nr, 3))
     env = np.zeros((nt - 1, nr, 2))
@@ -467,7 +520,7 @@ def passage_extrema(kind, t, event, speed, d, loads, length, w, z, Om, cm, al, b
     for r in range(nr):
         res[r, 0] = -np.inf
         res[r, 1] = np.inf
-    _grid_pass(kind, t, event, speed, d, loads, length, w, z, Om, cm, al, be, F0, Fd0, F1, Fd1, R, xb, ell,
+    _grid_pass(kind, t, event, speed, d, loads, length, w, z, Om, cm, al, be, tab, Fa, R, xb, ell,
                coef, wmax, q, qd, res, env, A, B, P, np.zeros((M, 4)), np.zeros((M, 2)), np.zeros(M),
                np.zeros((M, 2)), np.zeros(M),
                np.zeros((nr, 3)), np.zeros((nr, 3)), np.zeros((nr, 3)), np.zeros(nr), np.zeros(M), np.ones(M),
@@ -490,7 +543,7 @@ def passage_extrema(kind, t, event, speed, d, loads, length, w, z, Om, cm, al, b
                 need = need or env[n, r, 0] >= res[r, 0] or env[n, r, 1] <= res[r, 1]
         if need:
             ns = max(1, int(math.ceil((t[n + 1] - t[n]) * fast * spp / (2.0 * math.pi))))
-            _refine(kind, n, ns, t, speed, d, loads, length, w, z, Om, cm, al, be, F0, Fd0, F1, Fd1, R,
+            _refine(kind, n, ns, t, speed, d, loads, length, w, z, Om, cm, al, be, tab, Fa, R,
                     xb, ell, coef, q, qd, res, absolute, A, B, P, H0, S, st, Ya, Yb, Ye, prop)
             refined += 1
     return refined
@@ -536,11 +589,13 @@ def sine_sweep(speeds, t_ends, coarse, d, loads, length, W, Z, OM, cm, AL, BE, R
     ``coarse`` samples per period of the first mode's fastest component). Returns the number of
     intervals refined."""
     M = cm.size
-    dummy = np.zeros((1, M))
+    none = np.zeros(1)
+    tab = (none, none, none, np.zeros(1, np.int64), np.zeros(1, np.int64), np.zeros((1, M)),
+           np.zeros((1, M)), np.zeros((1, M)))
     refined = 0
     for s in range(speeds.size):
         wmax = np.maximum(W[s], OM[s])
         t, ev = event_grid(t_ends[s], 2.0 * math.pi / (wmax[0] * coarse), xb, d, speeds[s])
         refined += passage_extrema(0, t, ev, speeds[s], d, loads, length, W[s], Z[s], OM[s], cm, AL[s], BE[s],
-                                   dummy, dummy, dummy, dummy, R, xb, ell, coef, wmax, absolute, spp, out[s])
+                                   tab, R, xb, ell, coef, wmax, absolute, spp, out[s])
     return refined

@@ -352,7 +352,7 @@ COARSE_SAMPLES = 6.0
 """Samples per period of the first mode's fastest component on the grid of the first pass of
 :func:`passage_extrema` (besides the events), where every interval is bounded."""
 
-FORCING_TOLERANCE = 1e-8
+FORCING_TOLERANCE = 1e-7
 """Any shapes in :func:`passage_extrema`: bound ``(k V h)^4 / 384`` of the cubic Hermite forcing
 error relative to the forcing (``k`` a mode's wavenumber, ``h`` the step)."""
 
@@ -387,6 +387,7 @@ class ExtremaPlan:
     coef: np.ndarray
     sine: bool
     k_modes: np.ndarray | None  # wavenumbers [1/m] of the modes (any shapes)
+    table: tuple | None  # the arrays of the shape table the forcing is read from (any shapes)
 
     @classmethod
     def of(cls, structure, points_m) -> ExtremaPlan:
@@ -407,12 +408,14 @@ class ExtremaPlan:
                 owner.append((j, 1))
         xb = np.unique(np.concatenate([fm.influence.nodes, np.clip(pts, 0.0, L)]))
         sine = structure.sine_span is not None and abs(float(structure.sine_span) - L) <= 1e-12 * L
-        k_modes = None
-        if not sine:  # the wavenumbers behind the shape table's steps
-            k_modes = (46080.0 * TABLE_TOLERANCE) ** (1.0 / 6.0) / shape_table(structure).mode_steps
+        k_modes = table = None
+        if not sine:  # the shape table, and the wavenumbers behind its steps
+            tab = shape_table(structure)
+            k_modes = (46080.0 * TABLE_TOLERANCE) ** (1.0 / 6.0) / tab.mode_steps
+            table = tab.arrays()
         return cls(structure, pts, tuple(owner), np.ascontiguousarray(np.array(rows, float).reshape(
             len(rows), structure.modes)), np.ascontiguousarray(xb),
-            np.ascontiguousarray(_influence_table(lines, xb)), sine, k_modes)
+            np.ascontiguousarray(_influence_table(lines, xb)), sine, k_modes, table)
 
     def extrema(self, train, speed: float, samples_per_period: int = SAMPLES_PER_PERIOD,
                 coarse: float = COARSE_SAMPLES) -> LoadEffects:
@@ -449,8 +452,7 @@ class ExtremaPlan:
                 h_force = (384.0 * FORCING_TOLERANCE) ** 0.25 / (float(self.k_modes.max()) * V)
                 h = min(2.0 * np.pi / (float(wmax[0]) * float(coarse)), h_force)
                 t, event = k.event_grid(float(t_ends[j]), h, self.xb, d, float(V))
-                F = _interval_forcing(st, t, float(V), d, P)
-                k.passage_extrema(1, t, event, float(V), d, P, L, w, z, zero, cm, zero, zero, *F, self.R,
+                k.passage_extrema(1, t, event, float(V), d, P, L, w, z, zero, cm, zero, zero, self.table, self.R,
                                   self.xb, ell, self.coef, wmax, absolute, int(samples_per_period), res[j])
         return [self._effects(r) for r in res]
 
@@ -508,21 +510,3 @@ def _sine_constants(structure, speeds) -> tuple:
     return w, z, W
 
 
-def _interval_forcing(structure, t, speed, d, loads):
-    """Modal forcing ``f_i`` and its slope ``f_i'`` at the start and the end of every interval of
-    ``t`` (nt - 1, M), each with the axles on the deck in the interval's middle (one-sided at
-    events)."""
-    L = float(structure.length)
-    tm = 0.5 * (t[1:] + t[:-1])
-    on = (speed * tm[:, None] - d[None, :] >= 0.0) & (speed * tm[:, None] - d[None, :] <= L)
-    rows, cols = np.nonzero(on)
-    inv_m = 1.0 / np.asarray(structure.modal_masses, float)
-    out = []
-    for tt in (t[:-1], t[1:]):
-        x = np.clip(speed * tt[rows] - d[cols], 0.0, L)
-        for shapes, factor in ((structure.shapes, 1.0), (structure.shape_slopes, speed)):
-            f = np.zeros((t.size - 1, structure.modes))
-            np.add.at(f, rows, shapes(x) * (factor * loads[cols])[:, None])
-            out.append(np.ascontiguousarray(f * inv_m[None, :]))
-    f0, fd0, f1, fd1 = out
-    return f0, fd0, f1, fd1
