@@ -18,7 +18,7 @@ the row keys are absent and :func:`unavailable` says why.
 Accuracy: in sweeps of constant loads (travelling loads) the extrema are located on the exact
 solution (:func:`~trainbridge.solvers.forces.passage_extrema`); the interaction models (SIM,
 DIM) give their contact forces at the passage's time steps, and their load effects are sampled
-there (modal part exact for forces linear between the steps; the static part's peaks, when an
+there (modal part exact for a modal force linear between the steps; the static part's peaks, when an
 axle stands on a reading point, fall between steps: below the exact peaks by at most
 ``sum P |dI/dx| V dt``, first order in the step ``dt``).
 """
