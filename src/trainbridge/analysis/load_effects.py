@@ -8,12 +8,19 @@ part of the modes. Rows gain ``max_bending_moment`` and ``min_bending_moment``
 [N m, sagging positive] and ``max_shear_force`` [N, absolute], over the output
 points; histories gain ``bending_moment_Nm`` and ``shear_force_N`` at the first.
 
-A case of ``trainbridge run`` computes them by default wherever they exist (a
-simply supported or continuous deck, a model with time histories, one train);
-``[output] forces = false`` turns them off, ``true`` asks for them (and then a case
-where they do not exist says why). Structures without a beam model (modes from a
-file, decks with torsion) and models without histories give no load effects: the
-row keys are absent and :func:`unavailable` says why.
+A case of ``trainbridge run`` computes them when it asks for them (``[output] forces = true``,
+or a deck from a mode file with ``bridge.moment_file``): they make a travelling-load sweep of a
+simply supported span about five times slower (``benchmarks/bench_forces.py``). A case that asks
+for them where they do not exist is told why. Structures without a beam model (modes from a file
+without a moment file, decks with torsion) and models without histories give no load effects:
+the row keys are absent and :func:`unavailable` says why.
+
+Accuracy: in sweeps of constant loads (travelling loads) the extrema are located on the exact
+solution (:func:`~trainbridge.solvers.forces.passage_extrema`); the interaction models (SIM,
+DIM) give their contact forces at the passage's time steps, and their load effects are sampled
+there (modal part exact for a modal force linear between the steps; the static part's peaks, when an
+axle stands on a reading point, fall between steps: below the exact peaks by at most
+``sum P |dI/dx| V dt``, first order in the step ``dt``).
 """
 
 from __future__ import annotations
@@ -79,23 +86,41 @@ def add_to_rows(bridge, train, speeds, options, model, rows) -> list[dict]:
     if unavailable(bridge, model) is not None:
         return rows
     pts = reading_points(bridge, options)
-    out = []
-    for speed, row in zip(speeds, rows):
-        out.append({**row, **speed_effects(bridge, train, float(speed), model, options, pts).row_fields()})
-    return out
+    effects = sweep_effects(bridge, train, speeds, model, options, pts, extrema_plan(bridge, model, pts))
+    return [{**row, **eff.row_fields()} for row, eff in zip(rows, effects)]
 
 
-def speed_effects(bridge, train, speed, model, options, points_m):
-    """Load effects at ``points_m`` [m] of one passage, for their extrema: constant loads by
-    :func:`~trainbridge.solvers.forces.passage_extrema` (no history built), else from the
-    model's passage and its contact forces."""
-    from ..options import AnalysisOptions
+def sweep_effects(bridge, train, speeds, model, options, points_m, plan=None) -> list:
+    """:func:`speed_effects` at every speed [m/s] (constant loads: one
+    :meth:`~trainbridge.solvers.forces.ExtremaPlan.sweep`)."""
+    if plan is not None and isinstance(train, AxleTrain):
+        return plan.sweep(train, speeds)
+    return [speed_effects(bridge, train, float(s), model, options, points_m) for s in speeds]
+
+
+def extrema_plan(bridge, model, points_m):
+    """The :class:`~trainbridge.solvers.forces.ExtremaPlan` of the exact extrema of constant loads
+    at ``points_m`` [m], or ``None`` where the model's passages give the load effects."""
     from ..structures.influence import BeamInfluence
 
-    if model.constant_loads and isinstance(train, AxleTrain) and BeamInfluence.of(bridge) is not None:
-        from ..solvers.forces import passage_extrema
+    if not model.constant_loads or BeamInfluence.of(bridge) is None:
+        return None
+    from ..solvers.forces import ExtremaPlan
 
-        return passage_extrema(bridge, train, speed, points_m)
+    return ExtremaPlan.of(bridge, points_m)
+
+
+def speed_effects(bridge, train, speed, model, options, points_m, plan=None):
+    """Load effects at ``points_m`` [m] of one passage, for their extrema: constant loads by
+    :func:`~trainbridge.solvers.forces.passage_extrema` (exact extrema, no history built; ``plan``
+    from :func:`extrema_plan` for the same points), else from the model's passage and its contact
+    forces (their histories on the passage's time grid)."""
+    from ..options import AnalysisOptions
+
+    if plan is None and isinstance(train, AxleTrain):
+        plan = extrema_plan(bridge, model, points_m)
+    if plan is not None and isinstance(train, AxleTrain):
+        return plan.extrema(train, speed)
     simulate = model.load_passage("model")
     opts = dataclasses.replace(options or AnalysisOptions(), forces=False)
     return passage_effects(bridge, simulate(bridge, train, speed, opts), points_m)
@@ -146,11 +171,11 @@ def check_load_effects(bridge, trains, speeds, model, options, phi_static,
         out[kind] = {"positions": pts[kind], "phi_dyn": 0.0, "governing_train": None,
                      "governing_speed_kmh": None, "static": 0.0}
     static = {}
+    plan = extrema_plan(bridge, get_model(model), allx)
     for tr in trains:
         st = static_crawl(bridge, tr, allx)
         static[tr.name] = st
-        for speed in v:
-            eff = speed_effects(bridge, tr, float(speed), get_model(model), opts, allx)
+        for speed, eff in zip(v, sweep_effects(bridge, tr, v, get_model(model), opts, allx, plan)):
             col = 0
             for kind in kinds:
                 n = len(pts[kind])
