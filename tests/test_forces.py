@@ -321,9 +321,10 @@ def test_run_forces_switch(tmp_path, capsys, output, model, present, note):
     assert out.err.count("no bending moments") == (1 if note else 0)
 
 
-def test_run_rows_carry_load_effects_only_when_asked(tmp_path):
-    """Off by default (they make a travelling-load sweep on a sine deck about five times
-    slower); `[output] forces = true` adds them, and the deflection rows do not change."""
+def test_run_rows_carry_load_effects_unless_turned_off(tmp_path):
+    """On by default where they exist; `[output] forces = false` removes them and the deflection
+    rows do not change; a deck with no beam model (torsion) and two trains give none, silently
+    unless they were asked for."""
     import tomllib
 
     import trainbridge as tb
@@ -339,9 +340,15 @@ name = "hslm-a1"
 [speeds]
 values = [250.0]
 """
-    plain = tb.run_case(tomllib.loads(base)).rows[0]
+    plain = tb.run_case(tomllib.loads(base + "[output]\nforces = false\n")).rows[0]
+    default = tb.run_case(tomllib.loads(base)).rows[0]
     asked = tb.run_case(tomllib.loads(base + "[output]\nforces = true\n")).rows[0]
     keys = ("max_bending_moment", "min_bending_moment", "max_shear_force")
     assert not any(k in plain for k in keys) and all(k in asked for k in keys)
-    assert asked["max_acceleration"] == plain["max_acceleration"]
-    assert asked["max_displacement"] == plain["max_displacement"]
+    assert {k: default[k] for k in keys} == {k: asked[k] for k in keys}
+    assert asked["max_acceleration"] == plain["max_acceleration"] == default["max_acceleration"]
+    assert asked["max_displacement"] == plain["max_displacement"] == default["max_displacement"]
+    torsion = base.replace("damping = 0.01", "damping = 0.01\nhalf_width = 6.0\ntorsional_stiffness = 3e10\n"
+                           "polar_mass_moment = 2e5\ntorsion_modes = 1")
+    twisted = tb.run_case(tomllib.loads(torsion)).rows[0]
+    assert not any(k in twisted for k in keys) and "max_displacement" in twisted

@@ -8,10 +8,12 @@ part of the modes. Rows gain ``max_bending_moment`` and ``min_bending_moment``
 [N m, sagging positive] and ``max_shear_force`` [N, absolute], over the output
 points; histories gain ``bending_moment_Nm`` and ``shear_force_N`` at the first.
 
-A case of ``trainbridge run`` computes them when it asks for them (``[output] forces = true``,
-or a deck from a mode file with ``bridge.moment_file``): they make a travelling-load sweep of a
-simply supported span about five times slower (``benchmarks/bench_forces.py``). A case that asks
-for them where they do not exist is told why. Structures without a beam model (modes from a file
+A case of ``trainbridge run`` computes them by default wherever they exist (a beam deck or a
+deck from a mode file with ``bridge.moment_file``, a model with time histories, one train);
+``[output] forces = false`` leaves them out (they make a travelling-load sweep of a simply
+supported span about five times slower, ``benchmarks/bench_forces.py``). A case that asks for
+them where they do not exist is told why. The Python API computes them with
+``AnalysisOptions(forces=True)``. Structures without a beam model (modes from a file
 without a moment file, decks with torsion) and models without histories give no load effects:
 the row keys are absent and :func:`unavailable` says why.
 

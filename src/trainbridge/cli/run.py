@@ -86,20 +86,24 @@ def _format_table(result, length: float | None = None) -> str:
 
     Rows read at several points (``max_acceleration_position``) gain the position of each
     maximum in m from the entry (``length`` [m], the bridge length); rows of a deck with torsion
-    gain ``max_twist`` [mm over 3 m]."""
+    gain ``max_twist`` [mm over 3 m]; rows with load effects the largest sagging and hogging
+    bending moments [kN m] and the largest shear force [kN]."""
     rows = result.rows
     where = length is not None and any("max_acceleration_position" in r for r in rows)
     twist = any("max_twist" in r for r in rows)
+    forces = any("max_bending_moment" in r for r in rows)
     head = (
         f"{'train':<16} {'speed':>9} {'max w':>10}" + (f" {'at':>8}" if where else "")
         + f" {'max a':>10}" + (f" {'at':>8}" if where else "")
         + (f" {'twist':>9}" if twist else "")
+        + (f" {'max M':>10} {'min M':>10} {'max |V|':>9}" if forces else "")
         + f" {'min F/P':>8} {'max F/P':>8} {'axle':>5}"
     )
     units = (
         f"{'':<16} {'[km/h]':>9} {'[mm]':>10}" + (f" {'[m]':>8}" if where else "")
         + f" {'[m/s2]':>10}" + (f" {'[m]':>8}" if where else "")
         + (f" {'[mm/3m]':>9}" if twist else "")
+        + (f" {'[kN m]':>10} {'[kN m]':>10} {'[kN]':>9}" if forces else "")
         + f" {'[-]':>8} {'[-]':>8} {'':>5}"
     )
     lines = [head, units, "-" * len(head)]
@@ -109,6 +113,9 @@ def _format_table(result, length: float | None = None) -> str:
             at_w = f" {_metres(r.get('max_displacement_position'), length)}"
             at_a = f" {_metres(r.get('max_acceleration_position'), length)}"
         tw = f" {1e3 * r['max_twist']:9.4f}" if twist and "max_twist" in r else (f" {'':>9}" if twist else "")
+        if forces:
+            tw += (f" {1e-3 * r['max_bending_moment']:10.1f} {1e-3 * r['min_bending_moment']:10.1f} "
+                   f"{1e-3 * r['max_shear_force']:9.1f}" if "max_bending_moment" in r else f" {'':>31}")
         lines.append(
             f"{r['train']:<16} {r['speed_kmh']:9.2f} {1e3 * r['max_displacement']:10.4f}{at_w} "
             f"{r['max_acceleration']:10.4f}{at_a}{tw} {r['min_contact_force_ratio']:8.4f} "
@@ -126,6 +133,10 @@ def _format_table(result, length: float | None = None) -> str:
     lines.append(
         f"largest displacement {1e3 * gd['max_displacement']:.4f} mm{at} ({gd['train']} at {gd['speed_kmh']:g} km/h)"
     )
+    if forces:
+        gm = result.governing("max_bending_moment")
+        lines.append(f"largest bending moment {1e-3 * gm['max_bending_moment']:.1f} kN m (sagging; "
+                     f"{gm['train']} at {gm['speed_kmh']:g} km/h)")
     if twist:
         gt = result.governing("max_twist")
         lines.append(f"largest deck twist {1e3 * gt['max_twist']:.4f} mm over 3 m ({gt['train']} at "

@@ -239,6 +239,19 @@ def _train_file_name(name, base_dir: Path):
     return p if p.is_absolute() else base_dir / p
 
 
+def _load_effects_by_default(bridge, model, params, second, command) -> bool:
+    """The rows of ``run`` carry the bending moments and shear forces unless ``[output] forces =
+    false``: where they exist (a beam model or a given moment file, a model with time
+    histories, one train). A moment file given is used by every command."""
+    from ..analysis.load_effects import unavailable
+    from ..models import get_model
+
+    if params.get("moment_file") is not None:  # given to be used
+        return True
+    return (command == "run" and bridge is not None and second is None
+            and unavailable(bridge, get_model(model)) is None)
+
+
 def _span_train(spec, t, params: dict):
     """``"hslm-b"`` -> its AxleTrain for the bridge length; other specs unchanged."""
     if spec != "hslm-b":
@@ -305,8 +318,8 @@ def parse_case(data: dict, base_dir=None, command: str = "run", path=None) -> Ca
     second = _second_train(tt, base, model, params)
     _check_outputs_for_model(model, params, options, second)
     _check_track_for_model(model, data.get("track"), options, second)
-    if params.get("moment_file") is not None and (cf.output is None or cf.output.forces is None):
-        # a moment file is given to be used: the rows carry its load effects
+    if (cf.output is None or cf.output.forces is None) and _load_effects_by_default(bridge, model, params, second,
+                                                                                     command):
         import dataclasses
 
         options = dataclasses.replace(options, forces=True)

@@ -190,9 +190,9 @@ class Output(Table):
                        "length", ge=0.0, le=1.0) | None = None
     eccentricity: number("line where displacement and acceleration are read (default the "
                          "train's)", "m") | None = None
-    forces: flag("bending moments and shear forces at the reading point in the rows (default "
-                 "off: they make a travelling-load sweep of a simply supported span about five "
-                 "times slower)") | None = None
+    forces: flag("bending moments and shear forces at the reading point in the rows of run "
+                 "(default on where the deck has a beam model; false: a travelling-load sweep "
+                 "about five times faster); in check, true adds phi'dyn of the moments") | None = None
 
     @model_validator(mode="before")
     @classmethod
