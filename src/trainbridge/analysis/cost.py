@@ -35,6 +35,12 @@ as much as a thousand DOF-steps, measured on one-mode travelling-load sweeps).""
 MAX_MEMORY = 4e9
 """Default limit of the estimated peak memory of one job [bytes] (stored histories, result rows)."""
 
+LOAD_EFFECTS_FACTOR = 6.0
+"""Work of a travelling-load sweep with its bending moments and shear forces (``[output]
+forces``), as a multiple of the sweep without them: 4.7x measured on the README's HSLM-A
+envelope (sine modes), 5.8x on a two-span deck (docs/benchmarks.md, 2026-12-24). The
+interaction models take them from their contact-force histories at a small part of a passage."""
+
 SPEED_SAMPLE = 200
 """Largest number of speeds the estimators evaluate; more speeds are represented by a sample."""
 
@@ -90,8 +96,10 @@ def estimate(bridge, trains, speeds, model="moving-loads", options=None, *, hist
     for tr in trains:
         total = total + fn(bridge, tr, v, options, history).scaled(factor)
     n = total.passages
-    total = Cost(total.steps, total.work + PASSAGE_WORK * n, total.kept, total.transient, n,
-                 total.dofs, total.driver)
+    work = total.work + PASSAGE_WORK * n
+    if options is not None and getattr(options, "forces", False) and m.constant_loads and not history:
+        work *= LOAD_EFFECTS_FACTOR  # the exact extrema of the moments and shears of every passage
+    total = Cost(total.steps, work, total.kept, total.transient, n, total.dofs, total.driver)
     phrase = (f"{n:.3g} passages ({len(trains)} train{'s' if len(trains) != 1 else ''} "
               f"x {n / max(len(trains), 1):.3g} speeds)")
     total = total.with_driver(n / 1e4, "speeds", phrase)
