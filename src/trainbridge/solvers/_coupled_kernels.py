@@ -35,7 +35,7 @@ from ._modal_propagator import (
     state_at,
     step_coefficients,
 )
-from ._newmark import correct, modal_step, predict, prewarp
+from ._newmark import correct_row, modal_step, predict, predict_row, prewarp
 from ._shape_kernels import evaluate as _eval_shapes
 
 SUMMARY = 10
@@ -110,38 +110,38 @@ def grid_times(starts, steps, counts):
 
 
 @njit(cache=True)
-def _cholesky(a, n, out):
-    """Lower Cholesky factor of the leading n x n block of the SPD matrix ``a`` into ``out``."""
+def _cholesky(a, n, out, c):
+    """Lower Cholesky factor of the leading n x n block of the SPD matrix ``a`` into ``out[c]``."""
     for j in range(n):
         s = a[j, j]
         for k in range(j):
-            s -= out[j, k] * out[j, k]
+            s -= out[c, j, k] * out[c, j, k]
         if s <= 0.0:
             s = 1e-300  # not SPD: cannot happen for M + h/2 C + h^2/4 K with M > 0
         d = math.sqrt(s)
-        out[j, j] = d
+        out[c, j, j] = d
         for i in range(j + 1, n):
             s = a[i, j]
             for k in range(j):
-                s -= out[i, k] * out[j, k]
-            out[i, j] = s / d
+                s -= out[c, i, k] * out[c, j, k]
+            out[c, i, j] = s / d
         for i in range(j):
-            out[i, j] = 0.0
+            out[c, i, j] = 0.0
 
 
 @njit(cache=True)
-def _chol_solve(lo, n, x):
-    """Solve ``(L L^T) x = b`` in place (``x`` holds b on entry)."""
+def _chol_solve(lo, c, n, x):
+    """Solve ``(L L^T) x = b`` in place (``x`` holds b on entry), ``L = lo[c]`` (n x n)."""
     for i in range(n):
         s = x[i]
         for k in range(i):
-            s -= lo[i, k] * x[k]
-        x[i] = s / lo[i, i]
+            s -= lo[c, i, k] * x[k]
+        x[i] = s / lo[c, i, i]
     for i in range(n - 1, -1, -1):
         s = x[i]
         for k in range(i + 1, n):
-            s -= lo[k, i] * x[k]
-        x[i] = s / lo[i, i]
+            s -= lo[c, k, i] * x[k]
+        x[i] = s / lo[c, i, i]
 
 
 @njit(cache=True)
@@ -278,7 +278,9 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
     CQ = np.zeros((nc, nwm, nwm))
     KQ = np.zeros((nc, nwm, nwm))
     Stmp = np.zeros((ntm, ntm))
-    active = np.zeros(nc, dtype=np.bool_)
+    # the components integrated in the current interval, in increasing order
+    alist = np.zeros(nc, dtype=np.int64)
+    n_act = 0
     # work
     uqp = np.zeros(nm)
     vqp = np.zeros(nm)
@@ -370,8 +372,10 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
         t_out[0] = 0.0
         w_out[0] = 0.0
         a_out[0] = 0.0
-        for k in range(n_axles):
-            f_out[0, k] = loads[k]
+        # every axle of a component that is not integrated carries its static load
+        for s in range(f_out.shape[0]):
+            for k in range(n_axles):
+                f_out[s, k] = loads[k]
     # the front axle is on the bridge at t = 0 (x = 0): F = P
     for k in range(n_axles):
         if -d[k] >= 0.0:
@@ -401,13 +405,17 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
             # pre-warped bridge frequencies: the trapezoidal rule then oscillates at exactly omega_i
             prewarp(omega, h, omw)
         # which components are integrated in this interval; their Newmark matrices for this h
+        n_act = 0
         for c in range(nc):
             # before its first entry a component is at rest (exactly, on smooth rails); after its
             # last exit it no longer acts on the bridge
             act = has_track or (t_in[c] <= t0 + 0.5 * h and (keep_all or t0 < t_outc[c] - 0.5 * h))
-            active[c] = act
             if not act:
+                for j in range(comp_nw[c]):
+                    valid0[c, j] = False
                 continue
+            alist[n_act] = c
+            n_act += 1
             nt = comp_nt[c]
             nw = comp_nw[c]
             # wheels on the bridge in this interval (constant: entries and exits are grid points)
@@ -419,7 +427,7 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
                 for j in range(nt):
                     Stmp[i, j] = Mtt[c, i, j] + g * Ctt[c, i, j] + b * Ktt[c, i, j]
             if nt > 0:
-                _cholesky(Stmp, nt, Lf[c])
+                _cholesky(Stmp, nt, Lf, c)
             for i in range(nt):
                 for j in range(nw):
                     W[c, i, j] = g * Ctw[c, i, j] + b * Ktw[c, i, j]
@@ -429,7 +437,7 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
                     continue
                 for i in range(nt):
                     y[i] = W[c, i, j]
-                _chol_solve(Lf[c], nt, y)
+                _chol_solve(Lf, c, nt, y)
                 for i in range(nt):
                     R[c, j, i] = y[i]
             for j in range(nw):
@@ -477,9 +485,8 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
                     for n in range(5):
                         cpoly[i, n] = 0.0
             hv = h * speed
-            for c in range(nc):
-                if not active[c]:
-                    continue
+            for ia in range(n_act):
+                c = alist[ia]
                 for j in range(comp_nw[c]):
                     if not onI[c, j]:
                         valid0[c, j] = False
@@ -538,12 +545,11 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
                     sysm[i, j] = 0.0
                 sysm[i, i] = 1.0
                 rhsq[i] = 0.0
-            for c in range(nc):
-                if not active[c]:
-                    continue
+            for ia in range(n_act):
+                c = alist[ia]
                 nt = comp_nt[c]
                 nw = comp_nw[c]
-                predict(ut[c], vt[c], at[c], h, utp[c], vtp[c])
+                predict_row(ut, vt, at, c, nt, h, utp, vtp)
                 # wheel kinematics (predicted)
                 for j in range(nw):
                     k = comp_w[c, j]
@@ -628,15 +634,10 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
                 vq[i] = V0[i] + s1[i] * fi
                 aq[i] = A0[i] + s2[i] * fi
             # vehicle accelerations, wheel kinematics and contact forces
-            for c in range(nc):
+            for ia in range(n_act):
+                c = alist[ia]
                 nt = comp_nt[c]
                 nw = comp_nw[c]
-                if not active[c]:
-                    for j in range(nw):
-                        valid0[c, j] = False
-                        if record:
-                            f_out[istep, comp_w[c, j]] = loads[comp_w[c, j]]
-                    continue
                 for i in range(nt):
                     y[i] = rhst[c, i]
                 for j in range(nw):
@@ -650,8 +651,8 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
                     for i in range(nt):
                         y[i] -= Ctw[c, i, j] * sv + Ktw[c, i, j] * sd
                 if nt > 0:
-                    _chol_solve(Lf[c], nt, y)
-                correct(utp[c, :nt], vtp[c, :nt], y[:nt], h, ut[c, :nt], vt[c, :nt], at[c, :nt])
+                    _chol_solve(Lf, c, nt, y)
+                correct_row(utp, vtp, y, c, nt, h, ut, vt, at)
                 for bb in range(cg_n[c]):
                     s = 0.0
                     for i in range(nt):
@@ -804,9 +805,8 @@ def passage(starts, steps, counts, speed, length, omega, zeta, modal_masses, out
             if exact_modes:
                 # this step's end is the next one's start
                 h_last = h
-                for c in range(nc):
-                    if not active[c]:
-                        continue
+                for ia in range(n_act):
+                    c = alist[ia]
                     for j in range(comp_nw[c]):
                         if onI[c, j]:
                             valid0[c, j] = True

@@ -55,6 +55,27 @@ def correct(up, vp, a_new, h, u, v, a):
 
 
 @njit(cache=True)
+def predict_row(u, v, a, c, n, h, up, vp):
+    """:func:`predict` on row ``c`` (first ``n`` entries) of 2-D arrays (no array views in a step loop)."""
+    b = 0.25 * h * h
+    g = 0.5 * h
+    for i in range(n):
+        up[c, i] = u[c, i] + h * v[c, i] + b * a[c, i]
+        vp[c, i] = v[c, i] + g * a[c, i]
+
+
+@njit(cache=True)
+def correct_row(up, vp, a_new, c, n, h, u, v, a):
+    """:func:`correct` on row ``c`` (first ``n`` entries) of 2-D arrays; ``a_new`` 1-D."""
+    b = 0.25 * h * h
+    g = 0.5 * h
+    for i in range(n):
+        u[c, i] = up[c, i] + b * a_new[i]
+        v[c, i] = vp[c, i] + g * a_new[i]
+        a[c, i] = a_new[i]
+
+
+@njit(cache=True)
 def correct_from_displacement(y, u, v, a, h):
     """The same step solved for the new displacement ``y``: ``a' = 4/h^2 (y - u) - 4/h v - a``,
     ``v' = v + h/2 (a + a')``, ``u' = y`` (in place)."""
