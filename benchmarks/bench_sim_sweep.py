@@ -12,8 +12,9 @@ source folder, loads the kernels (a warm-up sweep of two speeds, cache warm), th
 the old and the new source alternate, so that both see the same load; the rows of every child are
 compared with those of the first child of the same source (they must be identical run to run).
 
-Run:  python benchmarks/bench_sim_sweep.py --old /tmp/d1600d7/src [--rounds 3] [--repeats 3]
-(``git worktree add /tmp/d1600d7 d1600d7``; without ``--old`` only this checkout is timed).
+Run:  python benchmarks/bench_sim_sweep.py --old /tmp/d1600d7/src [--also NAME=SRC ...] [--rounds 3] [--repeats 3]
+(``git worktree add /tmp/d1600d7 d1600d7``; without ``--old`` only this checkout is timed; ``--also``
+adds more source folders to the alternation, e.g. an earlier commit of this branch).
 """
 
 from __future__ import annotations
@@ -66,6 +67,7 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--old", help="source folder of the older commit (holding trainbridge/)")
     ap.add_argument("--new", default=str(SRC), help="source folder of the new code (default: this checkout)")
+    ap.add_argument("--also", action="append", default=[], help="NAME=SRC: another source folder to time")
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--child", action="store_true")
@@ -74,6 +76,7 @@ def main() -> None:
         _child(args.repeats)
         return
     sources = {"new": args.new} if args.old is None else {"old": args.old, "new": args.new}
+    sources.update(dict(a.split("=", 1) for a in args.also))
     times = {s: {m: [] for m in MODES} for s in sources}
     first = {}
     print("load:", os.getloadavg())
@@ -94,6 +97,12 @@ def main() -> None:
         b = {m: min(times[s][m]) for m in MODES}
         print(f"{s}: best ms/passage " + ", ".join(f"{m} mode(s) {b[m] / n * 1e3:.3f}" for m in MODES)
               + f"; 3 modes / 1 mode {b[3] / b[1]:.3f}")
+    for s in sources:
+        if s in ("old", "new") or "old" not in sources:
+            continue
+        for m in MODES:
+            ratios = [t_s / t_old for t_s, t_old in zip(times[s][m], times["old"][m])]
+            print(f"{s} / old, {m} mode(s): per round " + ", ".join(f"{x:.3f}" for x in ratios))
     if "old" in sources:
         for m in MODES:
             ratios = [t_new / t_old for t_new, t_old in zip(times["new"][m], times["old"][m])]

@@ -176,7 +176,7 @@ def test_mode_under_a_quartic_force_is_exact(wh):
 
     sol = solve_ivp(rhs, (0, h), [0.0, 0.0], method="DOP853", rtol=1e-12, atol=1e-30, dense_output=True)
     for tau in (0.37 * h, h):
-        q, qd, qa = MP.poly_response(0, om, ze, ms, p, h, tau)
+        q, qd, qa = MP.poly_response(0, om, ze, ms, p[None, :], h, tau)  # one row per mode
         qs, vs = sol.sol(tau)
         assert q == pytest.approx(qs, rel=1e-9)
         assert qd == pytest.approx(vs, rel=1e-9)

@@ -36,7 +36,7 @@ SERIES_BELOW = 0.5
 """``omega h`` below which the ramp coefficients are summed as power series."""
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def step_coefficients(omega, zeta, mass, h, coef):
     """Per-mode coefficients of one step of length ``h`` [s] into ``coef`` (nm, 8):
     ``E11, E12, E21, E22, a0, a1, b0, b1`` (see the module docstring)."""
@@ -96,7 +96,7 @@ def step_coefficients(omega, zeta, mass, h, coef):
         coef[i, 7] = sb1 / mi
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def affine_step(omega, zeta, mass, coef, u, v, a, f0, U0, V0, A0, s0, s1, s2):
     """End state of every mode as an affine function of its end force ``f1``:
     ``q1 = U0 + s0 f1``, ``q1' = V0 + s1 f1``, ``q1'' = A0 + s2 f1``.
@@ -117,7 +117,7 @@ def affine_step(omega, zeta, mass, coef, u, v, a, f0, U0, V0, A0, s0, s1, s2):
         s2[i] = 1.0 / mass[i] - zw * coef[i, 7] - w2 * coef[i, 5]
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def state_at(i, omega, zeta, mass, u, v, f0, f1, h, tau):
     """Exact ``(q, q', q'')`` of mode ``i`` at ``tau`` in ``[0, h]`` into the step that starts
     from ``(u, v)`` under the force ramp ``f0 -> f1``."""
@@ -144,10 +144,10 @@ CORRECTION_DEGREE = 4
 """Highest power of ``sigma = s / h`` in the in-step force correction (:func:`poly_response`)."""
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def poly_response(i, omega, zeta, mass, p, h, tau):
     """Exact ``(q, q', q'')`` at ``tau`` in ``[0, h]`` of mode ``i`` from rest under the force
-    ``p(sigma) = sum_n p[n] sigma^n``, ``sigma = s / h``, ``n <= 4`` [N].
+    ``p(sigma) = sum_n p[i, n] sigma^n``, ``sigma = s / h``, ``n <= 4`` [N] (``p`` one row per mode).
 
     For ``omega h`` at or above :data:`SERIES_BELOW`: the polynomial particular solution
     ``q_p = sum a_n s^n`` (``k a_n = P_n - c (n+1) a_{n+1} - m (n+2)(n+1) a_{n+2}``,
@@ -160,17 +160,17 @@ def poly_response(i, omega, zeta, mass, p, h, tau):
     rho = tau / h
     pt = 0.0  # p(rho)
     for n in range(CORRECTION_DEGREE, -1, -1):
-        pt = pt * rho + p[n]
+        pt = pt * rho + p[i, n]
     if tau <= 0.0:
         return 0.0, 0.0, pt / m
     if w * h >= SERIES_BELOW:
         k = m * w * w
         c = 2.0 * m * z * w
-        a4 = p[4] / (h ** 4 * k)
-        a3 = (p[3] / h ** 3 - 4.0 * c * a4) / k
-        a2 = (p[2] / (h * h) - 3.0 * c * a3 - 12.0 * m * a4) / k
-        a1 = (p[1] / h - 2.0 * c * a2 - 6.0 * m * a3) / k
-        a0 = (p[0] - c * a1 - 2.0 * m * a2) / k
+        a4 = p[i, 4] / (h ** 4 * k)
+        a3 = (p[i, 3] / h ** 3 - 4.0 * c * a4) / k
+        a2 = (p[i, 2] / (h * h) - 3.0 * c * a3 - 12.0 * m * a4) / k
+        a1 = (p[i, 1] / h - 2.0 * c * a2 - 6.0 * m * a3) / k
+        a0 = (p[i, 0] - c * a1 - 2.0 * m * a2) / k
         qp = a0 + tau * (a1 + tau * (a2 + tau * (a3 + tau * a4)))
         vp = a1 + tau * (2.0 * a2 + tau * (3.0 * a3 + tau * 4.0 * a4))
         wd = w * math.sqrt(1.0 - z * z)
@@ -188,7 +188,7 @@ def poly_response(i, omega, zeta, mass, p, h, tau):
         tm1 = tau
         j = 1
         while True:
-            # weights j! n! / (j+n+1)! (q) and j! n! / (j+n)! (q'), summed over n with p[n] rho^n
+            # weights j! n! / (j+n+1)! (q) and j! n! / (j+n)! (q'), summed over n with p[i, n] rho^n
             sq = 0.0
             sv = 0.0
             wq = 1.0 / (j + 1.0)
@@ -199,8 +199,8 @@ def poly_response(i, omega, zeta, mass, p, h, tau):
                     wq *= n / (j + n + 1.0)
                     wv *= n / (j + n + 0.0)
                     rn *= rho
-                sq += p[n] * rn * wq
-                sv += p[n] * rn * wv
+                sq += p[i, n] * rn * wq
+                sv += p[i, n] * rn * wv
             q += tm1 * sq
             qd += tm1 * sv
             j += 1
@@ -228,7 +228,7 @@ NEWTON = 3
 """Newton iterations that locate a candidate extremum on the exact solution."""
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def cubic_extrema(h, y0, m0, y1, m1, out):
     """Interior extrema of the cubic Hermite interpolant of ``(y0, m0)``, ``(y1, m1)`` on ``[0, h]``:
     ``out[2 k]`` the time, ``out[2 k + 1]`` the interpolant's ``|value|`` there; returns their
@@ -258,21 +258,21 @@ def cubic_extrema(h, y0, m0, y1, m1, out):
     return n
 
 
-@njit(cache=True)
-def poly_derivs(p, rho):
-    """``dp/dsigma`` and ``d2p/dsigma2`` of ``p(sigma) = sum_n p[n] sigma^n`` at ``rho``."""
+@njit(cache=True, _nrt=False)
+def poly_derivs(p, i, rho):
+    """``dp/dsigma`` and ``d2p/dsigma2`` of ``p(sigma) = sum_n p[i, n] sigma^n`` at ``rho``."""
     d1 = 0.0
     d2 = 0.0
     for n in range(CORRECTION_DEGREE, 0, -1):
-        d1 = d1 * rho + n * p[n]
+        d1 = d1 * rho + n * p[i, n]
     for n in range(CORRECTION_DEGREE, 1, -1):
-        d2 = d2 * rho + n * (n - 1) * p[n]
+        d2 = d2 * rho + n * (n - 1) * p[i, n]
     return d1, d2
 
 
-@njit(cache=True)
-def output_at(row, omega, zeta, mass, u, v, f0, f1, cpoly, h, tau, kind):
-    """Output ``row . q`` (``kind`` 0) or ``row . q''`` (``kind`` 1) at ``tau`` into the step, exactly,
+@njit(cache=True, _nrt=False)
+def output_at(rows, j, omega, zeta, mass, u, v, f0, f1, cpoly, h, tau, kind):
+    """Output ``rows[j] . q`` (``kind`` 0) or ``rows[j] . q''`` (``kind`` 1) at ``tau`` into the step, exactly,
     with its first two time derivatives, under the force ramp ``f0 -> f1`` plus the in-step
     correction ``cpoly`` (:func:`poly_response`)."""
     y = 0.0
@@ -281,19 +281,19 @@ def output_at(row, omega, zeta, mass, u, v, f0, f1, cpoly, h, tau, kind):
     rho = tau / h
     for i in range(omega.size):
         q, qd, qa = state_at(i, omega, zeta, mass, u, v, f0[i], f1[i], h, tau)
-        cq, cv, ca = poly_response(i, omega, zeta, mass, cpoly[i], h, tau)
+        cq, cv, ca = poly_response(i, omega, zeta, mass, cpoly, h, tau)
         q += cq
         qd += cv
         qa += ca
         zw = 2.0 * zeta[i] * omega[i]
         w2 = omega[i] * omega[i]
-        r = row[i]
+        r = rows[j, i]
         if kind == 0:
             y += r * q
             d1 += r * qd
             d2 += r * qa
         else:
-            p1, p2 = poly_derivs(cpoly[i], rho)
+            p1, p2 = poly_derivs(cpoly, i, rho)
             jk = ((f1[i] - f0[i]) + p1) / (h * mass[i]) - zw * qa - w2 * qd
             y += r * qa
             d1 += r * jk
@@ -301,12 +301,12 @@ def output_at(row, omega, zeta, mass, u, v, f0, f1, cpoly, h, tau, kind):
     return y, d1, d2
 
 
-@njit(cache=True)
-def locate(row, omega, zeta, mass, u, v, f0, f1, cpoly, h, tau, lo, hi, kind):
-    """Largest ``|output|`` met by Newton iterations on its exact derivative from ``tau`` in ``[lo, hi]``."""
+@njit(cache=True, _nrt=False)
+def locate(rows, j, omega, zeta, mass, u, v, f0, f1, cpoly, h, tau, lo, hi, kind):
+    """Largest ``|output rows[j]|`` met by Newton iterations on its exact derivative from ``tau`` in ``[lo, hi]``."""
     best = 0.0
     for _ in range(NEWTON + 1):
-        y, d1, d2 = output_at(row, omega, zeta, mass, u, v, f0, f1, cpoly, h, tau, kind)
+        y, d1, d2 = output_at(rows, j, omega, zeta, mass, u, v, f0, f1, cpoly, h, tau, kind)
         best = max(best, abs(y))
         if d2 == 0.0:
             break

@@ -397,10 +397,9 @@ def _simulate(bridge, vehicle, speed, options, exact=None, states=None):
     pack = _pack(vehicle)
     if states is None:
         states = np.zeros((1, 1))
-    K.passage(starts, steps, counts, speed, float(bridge.length), omega, zeta, mb, out_mat, twist_mat, *shape_args,
-              d, P,
-              *pack, options.kinematics == "exact", exact, has_track, r0, r1, r2, True, True,
-              t_out, w_out, a_out, f_out, summary, states)
+    K.passage((starts, steps, counts), speed, float(bridge.length), (omega, zeta, mb), (out_mat, twist_mat),
+              shape_args, (d, P), pack, (options.kinematics == "exact", exact, has_track, True, True), (r0, r1, r2),
+              (t_out, w_out, a_out, f_out), summary, states, _workspace(K, omega, steps, pack, P))
     result = PassageResult(
         train=vehicle.name,
         model=vehicle.model,
@@ -435,6 +434,12 @@ def _simulate(bridge, vehicle, speed, options, exact=None, states=None):
 def _has_carbodies(vehicle) -> bool:
     """Rows carry ``max_carbody_acceleration`` for DIM trains: the SIM has no car bodies."""
     return vehicle.model == "dim" and vehicle.carbody_cg.shape[0] > 0
+
+
+def _workspace(K, omega, steps, pack, loads):
+    """The passage kernel's work arrays for this vehicle (component counts and sizes from ``pack``)."""
+    comp_nt, Mtt, Mww = pack[0], pack[3], pack[8]
+    return K.workspace(omega, steps, comp_nt.size, Mtt.shape[1], Mww.shape[1], loads)
 
 
 def _row(vehicle, speed, summ, positions, n_twist):
@@ -503,9 +508,9 @@ def _sweep_rows(bridge, vehicle, speeds, options=None, progress=None, exact=None
         # the passage of simulate() (same compiled overload: no histories, smooth rails)
         v = float(speeds[i])
         starts, steps, counts = K.time_grid(d, supports, v, float(t_ends[i]), float(h0s[i]))
-        K.passage(starts, steps, counts, v, length, omega, zeta, mb, out_mat, twist_mat, *shape_args, d, P,
-                  *pack, kin_exact, exact, False, dummy2, dummy2, dummy2, keep_all, False,
-                  dummy1, dummy1, dummy1, dummy2, out[i], dummy2)
+        K.passage((starts, steps, counts), v, length, (omega, zeta, mb), (out_mat, twist_mat), shape_args, (d, P),
+                  pack, (kin_exact, exact, False, keep_all, False), (dummy2, dummy2, dummy2),
+                  (dummy1, dummy1, dummy1, dummy2), out[i], dummy2, _workspace(K, omega, steps, pack, P))
 
     _in_threads(one, total, progress)
     return [_row(vehicle, v, out[i], positions, n_tw) for i, v in enumerate(speeds)]
