@@ -43,7 +43,8 @@ from ._modal_propagator import (
     locate,
     poly_derivs,
     poly_response,
-    state_at,
+    propagator,
+    ramp_state,
     step_coefficients,
 )
 from ._newmark import correct_row, modal_step, predict, predict_row, prewarp
@@ -219,7 +220,8 @@ def workspace(omega, steps, nc, ntm, nwm, loads):
     bridge = tuple(z(nm) for _ in range(6))  # q, q', q'' now and at the step start
     affine = tuple(z(nm) for _ in range(7))  # U0, V0, A0, s0, s1, s2, f0
     system = (z((nm, nm)), z(nm), z(nm), z(nm), z(nm), z(nm), z(nm))  # matrix, rhs / f, Newmark work
-    tables = (z((nm, 8)), z((n_read, nm, 5, 2)), z((nm, 5)), z((n_read, nm, 4)), z(4), z(nm, dtype=np.int64))
+    tables = (z((nm, 8)), z((n_read, nm, 5, 2)), z((nm, 5)), z((n_read, nm, 4)), z(4), z(nm, dtype=np.int64),
+              z((n_read, nm, 4)))
     comps = (z(nc, dtype=np.int64), z(nc), z(nc), z((nc, nwm), dtype=np.bool_), z((nc, ntm, ntm)),
              z((nc, ntm, nwm)), z((nc, nwm, ntm)), z((nc, nwm, nwm)), z((nc, nwm, nwm)), z((ntm, ntm)), z(ntm))
     vehicle = tuple(z((nc, ntm)) for _ in range(6))  # z_t, z_t', z_t'', predictors, rhs
@@ -261,14 +263,23 @@ def _twist_columns(twist_mat, tcols):
 
 @njit(cache=True, nogil=True, _nrt=False)
 def _bridge_tables(modes, h, om_max, tables):
-    """Exact modal step of length ``h``: the step coefficients and the responses (q, q') from rest
-    to the unit forces sigma^n, n = 1..4, at the read-out points of a step (index nsub: its end);
-    returns nsub, the read-out sub-intervals (omega_M h_sub <= SUB_STEP_PHASE)."""
+    """Exact modal step of length ``h``: the step coefficients, the responses (q, q') from rest
+    to the unit forces sigma^n, n = 1..4, at the read-out points of a step (index nsub: its end)
+    and the free-vibration propagator there; returns nsub, the read-out sub-intervals
+    (omega_M h_sub <= SUB_STEP_PHASE)."""
     omega, zeta, masses = modes
-    coef, cresp, unit = tables[0], tables[1], tables[2]
+    coef, cresp, unit, prop = tables[0], tables[1], tables[2], tables[6]
     nm = omega.size
     step_coefficients(omega, zeta, masses, h, coef)
     nsub = max(1, int(math.ceil(om_max * h / SUB_STEP_PHASE)))
+    hs = h / nsub
+    for k in range(1, nsub):
+        for i in range(nm):
+            wd, e, cs, sn = propagator(i, omega, zeta, k * hs)
+            prop[k, i, 0] = wd
+            prop[k, i, 1] = e
+            prop[k, i, 2] = cs
+            prop[k, i, 3] = sn
     for n in range(1, 5):
         for i in range(nm):
             unit[i, n] = 1.0
@@ -418,7 +429,8 @@ def _wheel_forcing(comp_nw, comp_w, d, speed, length, shape, kin_exact, exact_mo
             else:  # the wheel has just come onto the bridge (its last force: from its last passage
                 # on the bridge, or P; it multiplies a shape change of order (h V)^2 phi'' only)
                 x0 = min(max(speed * t_start - d[k], 0.0), length)
-                _eval_shapes(x0, nm, sine_span, knots, tphi, tdphi, tddphi, phs, dphs, ddphi, True)
+                # (exact_modes is True here: a run-time flag, not the literal, keeps one specialisation)
+                _eval_shapes(x0, nm, sine_span, knots, tphi, tdphi, tddphi, phs, dphs, ddphi, exact_modes)
             fb = fa + df
             for i in range(nm):
                 dp = phi[i] - phs[i]
@@ -673,7 +685,7 @@ def _read_outputs(modes, reads, exact_modes, record, hist, istep, t1, h, nsub, n
     omega, zeta, masses = modes
     out_mat, twist_mat = reads
     t_out, w_out, a_out = hist[0], hist[1], hist[2]
-    cresp, rd, troots, tcols = tables[1], tables[3], tables[4], tables[5]
+    cresp, rd, troots, tcols, prop = tables[1], tables[3], tables[4], tables[5], tables[6]
     uq, vq, aq, u_prev, v_prev, a_prev = bridge
     nm = omega.size
     if exact_modes:
@@ -686,7 +698,8 @@ def _read_outputs(modes, reads, exact_modes, record, hist, istep, t1, h, nsub, n
                 elif k == nsub:
                     qq, qv, qa = uq[i], vq[i], aq[i]
                 else:
-                    qq, qv, qa = state_at(i, omega, zeta, masses, u_prev, v_prev, f0[i], rhsq[i], h, k * hs)
+                    qq, qv, qa = ramp_state(i, omega, zeta, masses, u_prev, v_prev, f0[i], rhsq[i], h, k * hs,
+                                            prop[k, i, 0], prop[k, i, 1], prop[k, i, 2], prop[k, i, 3])
                     cq = 0.0
                     cv = 0.0
                     pt = 0.0

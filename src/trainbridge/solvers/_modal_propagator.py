@@ -118,9 +118,25 @@ def affine_step(omega, zeta, mass, coef, u, v, a, f0, U0, V0, A0, s0, s1, s2):
 
 
 @njit(cache=True, _nrt=False)
+def propagator(i, omega, zeta, tau):
+    """``(omega_d, e^{-zeta omega tau}, cos(omega_d tau), sin(omega_d tau))`` of mode ``i``."""
+    w = omega[i]
+    z = zeta[i]
+    wd = w * math.sqrt(1.0 - z * z)
+    return wd, math.exp(-z * w * tau), math.cos(wd * tau), math.sin(wd * tau)
+
+
+@njit(cache=True, _nrt=False)
 def state_at(i, omega, zeta, mass, u, v, f0, f1, h, tau):
     """Exact ``(q, q', q'')`` of mode ``i`` at ``tau`` in ``[0, h]`` into the step that starts
     from ``(u, v)`` under the force ramp ``f0 -> f1``."""
+    wd, e, cs, sn = propagator(i, omega, zeta, tau)
+    return ramp_state(i, omega, zeta, mass, u, v, f0, f1, h, tau, wd, e, cs, sn)
+
+
+@njit(cache=True, _nrt=False)
+def ramp_state(i, omega, zeta, mass, u, v, f0, f1, h, tau, wd, e, cs, sn):
+    """:func:`state_at` with the :func:`propagator` values at ``tau`` given (tabulated per step size)."""
     w = omega[i]
     z = zeta[i]
     k = mass[i] * w * w
@@ -129,10 +145,6 @@ def state_at(i, omega, zeta, mass, u, v, f0, f1, h, tau):
     qp0 = f0 / k - beta * c / (k * k)
     hq = u[i] - qp0
     hv = v[i] - beta / k
-    wd = w * math.sqrt(1.0 - z * z)
-    e = math.exp(-z * w * tau)
-    cs = math.cos(wd * tau)
-    sn = math.sin(wd * tau)
     r = z * w / wd
     q = qp0 + beta * tau / k + e * ((cs + r * sn) * hq + sn / wd * hv)
     qd = beta / k + e * (-w * w * sn / wd * hq + (cs - r * sn) * hv)
