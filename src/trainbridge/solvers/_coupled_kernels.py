@@ -143,7 +143,7 @@ def _cholesky(a, n, out, c):
             out[c, i, j] = 0.0
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def _chol_solve(lo, c, n, x):
     """Solve ``(L L^T) x = b`` in place (``x`` holds b on entry), ``L = lo[c]`` (n x n)."""
     for i in range(n):
@@ -191,7 +191,7 @@ def _solve_small(a, b, n):
     return b
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def parabola_extremum(a, b, y0, y1, y2, sgn):
     """Extremum of the parabola through ``(-a, y0), (0, y1), (b, y2)`` (``sgn`` -1: the smallest, +1:
     the largest value) on ``[-a, b]``: its vertex if that is an extremum of the kind, else ``y1``."""

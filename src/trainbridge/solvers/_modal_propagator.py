@@ -96,7 +96,7 @@ def step_coefficients(omega, zeta, mass, h, coef):
         coef[i, 7] = sb1 / mi
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def affine_step(omega, zeta, mass, coef, u, v, a, f0, U0, V0, A0, s0, s1, s2):
     """End state of every mode as an affine function of its end force ``f1``:
     ``q1 = U0 + s0 f1``, ``q1' = V0 + s1 f1``, ``q1'' = A0 + s2 f1``.
@@ -240,7 +240,7 @@ NEWTON = 3
 """Newton iterations that locate a candidate extremum on the exact solution."""
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def cubic_extrema(h, y0, m0, y1, m1, out):
     """Interior extrema of the cubic Hermite interpolant of ``(y0, m0)``, ``(y1, m1)`` on ``[0, h]``:
     ``out[2 k]`` the time, ``out[2 k + 1]`` the interpolant's ``|value|`` there; returns their
@@ -270,7 +270,7 @@ def cubic_extrema(h, y0, m0, y1, m1, out):
     return n
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def poly_derivs(p, i, rho):
     """``dp/dsigma`` and ``d2p/dsigma2`` of ``p(sigma) = sum_n p[i, n] sigma^n`` at ``rho``."""
     d1 = 0.0

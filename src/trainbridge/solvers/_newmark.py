@@ -54,7 +54,7 @@ def correct(up, vp, a_new, h, u, v, a):
         a[i] = a_new[i]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def predict_row(u, v, a, c, n, h, up, vp):
     """:func:`predict` on row ``c`` (first ``n`` entries) of 2-D arrays (no array views in a step loop)."""
     b = 0.25 * h * h
@@ -64,7 +64,7 @@ def predict_row(u, v, a, c, n, h, up, vp):
         vp[c, i] = v[c, i] + g * a[c, i]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def correct_row(up, vp, a_new, c, n, h, u, v, a):
     """:func:`correct` on row ``c`` (first ``n`` entries) of 2-D arrays; ``a_new`` 1-D."""
     b = 0.25 * h * h
