@@ -23,9 +23,11 @@ Layout: :func:`passage` runs the intervals and steps and calls one function per 
 (mode shapes at the wheels, in-step force correction), :func:`_assemble` (vehicle predictors and
 the condensed contact forces: the M x M system of the end modal forces), :func:`_vehicle_update`
 (vehicle correctors, contact forces and their extrema), :func:`_read_outputs` (the maxima of the
-bridge response, inside the steps with the exact modal step) and :func:`_end_of_step`. Related
-arrays travel in tuples (:func:`workspace` allocates the work arrays in Python, so that no kernel
-allocates and all compile without reference counting, ``_nrt=False``).
+bridge response, inside the steps with the exact modal step) and :func:`_end_of_step`; the
+functions of a step are inlined into :func:`passage` (:data:`STEP_INLINE`). Related arrays travel
+in tuples; :func:`workspace` allocates the work arrays in Python, so that the passage and its
+functions allocate nothing and compile without reference counting (``_nrt=False``; only
+:func:`time_grid` and :func:`grid_times`, called from Python, allocate).
 """
 
 from __future__ import annotations
