@@ -518,24 +518,11 @@ def _sweep_rows(bridge, vehicle, speeds, options=None, progress=None, exact=None
 
 def _in_threads(one, total, progress=None) -> None:
     """``one(i)`` for every ``i < total`` on numba's number of threads (the passage kernel
-    releases the GIL); ``progress(done, total)`` as passages finish, in order of completion.
-
-    Threads instead of a parallel (``prange``) twin of the passage kernel: that twin
-    compiled the whole passage a second time (docs/benchmarks.md, "First run")."""
+    releases the GIL; :func:`~trainbridge.solvers._compile.in_threads`); ``progress(done,
+    total)`` as passages finish. Threads instead of a parallel (``prange``) twin of the passage
+    kernel: that twin compiled the whole passage a second time (docs/benchmarks.md, "First run")."""
     import numba
 
-    workers = int(min(numba.get_num_threads(), total))
-    if workers <= 1:
-        for i in range(total):
-            one(i)
-            if progress is not None:
-                progress(i + 1, total)
-        return
-    from concurrent.futures import ThreadPoolExecutor, as_completed
+    from ._compile import in_threads
 
-    with ThreadPoolExecutor(workers) as pool:
-        futures = [pool.submit(one, i) for i in range(total)]
-        for done, f in enumerate(as_completed(futures), 1):
-            f.result()
-            if progress is not None:
-                progress(done, total)
+    in_threads(one, total, int(min(numba.get_num_threads(), total)), progress)
