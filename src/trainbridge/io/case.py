@@ -243,13 +243,13 @@ def _load_effects_by_default(bridge, model, params, second, command) -> bool:
     """The rows of ``run`` carry the bending moments and shear forces unless ``[output] forces =
     false``: where they exist (a beam model or a given moment file, a model with time
     histories, one train). A moment file given is used by every command."""
-    from ..analysis.load_effects import unavailable
     from ..models import get_model
+    from ..solvers.forces import unavailable_reason
 
     if params.get("moment_file") is not None:  # given to be used
         return True
-    return (command == "run" and bridge is not None and second is None
-            and unavailable(bridge, get_model(model)) is None)
+    return (command == "run" and bridge is not None and second is None and get_model(model).histories
+            and unavailable_reason(bridge) is None)
 
 
 def _span_train(spec, t, params: dict):
