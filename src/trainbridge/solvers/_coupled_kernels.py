@@ -677,6 +677,18 @@ def _vehicle_update(veh, loads, speed, h, h_last, istep, kin_exact, exact_modes,
                 n_on[k] = 0
 
 
+@njit(cache=True, _nrt=False, inline="always")
+def _keep_largest(summary, w, a, jo):
+    """The largest |deflection| and |acceleration| so far (``summary[0]``, ``[1]``) and the output
+    rows where they occur (``summary[7]``, ``[8]``), given row ``jo``'s values ``w`` and ``a``."""
+    if abs(w) > summary[0]:
+        summary[0] = abs(w)
+        summary[7] = jo
+    if abs(a) > summary[1]:
+        summary[1] = abs(a)
+        summary[8] = jo
+
+
 @njit(cache=True, nogil=True, _nrt=False, inline=STEP_INLINE)
 def _read_outputs(modes, reads, exact_modes, record, hist, istep, t1, h, nsub, n_tc, tables, bridge, f0, rhsq,
                   cpoly, summary):
@@ -725,12 +737,7 @@ def _read_outputs(modes, reads, exact_modes, record, hist, istep, t1, h, nsub, n
         for i in range(nm):
             w += out_mat[jo, i] * uq[i]
             a += out_mat[jo, i] * aq[i]
-        if abs(w) > summary[0]:
-            summary[0] = abs(w)
-            summary[7] = jo
-        if abs(a) > summary[1]:
-            summary[1] = abs(a)
-            summary[8] = jo
+        _keep_largest(summary, w, a, jo)
         if record and jo == 0:
             t_out[istep] = t1
             w_out[istep] = w
@@ -743,12 +750,7 @@ def _read_outputs(modes, reads, exact_modes, record, hist, istep, t1, h, nsub, n
             for i in range(nm):
                 w += out_mat[jo, i] * rd[k, i, 0]
                 a += out_mat[jo, i] * rd[k, i, 2]
-            if abs(w) > summary[0]:
-                summary[0] = abs(w)
-                summary[7] = jo
-            if abs(a) > summary[1]:
-                summary[1] = abs(a)
-                summary[8] = jo
+            _keep_largest(summary, w, a, jo)
         for k in range(1, nsub + 1):
             for kind in range(2):
                 y0 = 0.0
