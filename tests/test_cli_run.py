@@ -31,7 +31,7 @@ stop = 310.0
 step = 5.0
 
 [output]
-forces = true  # the rows of the contract with the load effects (off by default)
+forces = true  # the rows of the contract with the load effects (on by default; given here)
 """
 
 FIELDS = ROW_FIELDS_SPEC + FORCE_FIELDS_SPEC  # SPEC §8 + §10 + §16, written out in tests/_contract.py

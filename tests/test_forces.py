@@ -242,13 +242,17 @@ def test_run_rows_of_a_mode_file_deck(tmp_path, capsys, with_moments):
     from trainbridge.cli import main
 
     freqs, masses = _sine_mode_files(tmp_path, 20.0, 12000.0, 2)
-    # with a moment file its load effects are given without asking; without one they are asked
+    # with a moment file its load effects are given; without one they are absent and run says why
+    # (and refuses them when asked for)
     extra = 'moment_file = "moments.csv"\n' if with_moments else ""
-    ask = "" if with_moments else "[output]\nforces = true\n"
-    (tmp_path / "c.toml").write_text(
-        '[bridge]\ntype = "modes"\nfile = "modes.csv"\n' + extra
-        + f"frequencies = {freqs}\nmodal_masses = {masses}\ndamping = 0.02\n"
-        '[train]\nname = "hslm-a1"\nmodel = "moving-loads"\n[speeds]\nvalues = [200.0]\n' + ask)
+    case = ('[bridge]\ntype = "modes"\nfile = "modes.csv"\n' + extra
+            + f"frequencies = {freqs}\nmodal_masses = {masses}\ndamping = 0.02\n"
+            '[train]\nname = "hslm-a1"\nmodel = "moving-loads"\n[speeds]\nvalues = [200.0]\n')
+    (tmp_path / "c.toml").write_text(case + "[output]\nforces = true\n")
+    assert main(["run", str(tmp_path / "c.toml"), "--json"]) == (0 if with_moments else 2)
+    first = capsys.readouterr()
+    assert "output.forces" in first.err if not with_moments else "moment" not in first.err
+    (tmp_path / "c.toml").write_text(case)
     assert main(["run", str(tmp_path / "c.toml"), "--json"]) == 0
     out = capsys.readouterr()
     (row,) = json.loads(out.out)["results"]
@@ -304,7 +308,7 @@ def test_check_reports_the_moment_factor_beside_the_deflections():
 @pytest.mark.parametrize("output, model, present, note", [
     ("forces = false\n", "moving-loads", False, False),   # turned off: absent, nothing said
     ("", "der", False, False),                             # envelope model, not asked: silent
-    ("forces = true\n", "der", False, True),               # asked and impossible: said once
+    ("", "moving-loads", True, False),                     # on by default where they exist
 ])
 def test_run_forces_switch(tmp_path, capsys, output, model, present, note):
     import json
@@ -319,6 +323,30 @@ def test_run_forces_switch(tmp_path, capsys, output, model, present, note):
     (row,) = json.loads(out.out)["results"]
     assert ("max_bending_moment" in row) == present
     assert out.err.count("no bending moments") == (1 if note else 0)
+
+
+@pytest.mark.parametrize("extra, model", [
+    ("", "der"),  # an envelope model: no history to take them from
+    ("half_width = 6.0\ntorsional_stiffness = 3e10\npolar_mass_moment = 2e5\ntorsion_modes = 1\n",
+     "moving-loads"),  # a deck with torsion: no beam model
+])
+def test_forces_asked_where_impossible_refused_in_one_line(tmp_path, capsys, extra, model):
+    """``[output] forces = true`` that the case cannot honour is refused before any work (exit 2,
+    one line naming ``output.forces``), by run and by check."""
+    from trainbridge.cli import main
+
+    bridge = f"[bridge]\nspan = 20.0\nmass_per_length = 15000.0\nfrequency = 5.0\ndamping = 0.01\n{extra}"
+    (tmp_path / "r.toml").write_text(bridge + f'[train]\nname = "hslm-a1"\nmodel = "{model}"\n'
+                                     "[speeds]\nvalues = [200.0]\n[output]\nforces = true\n")
+    assert main(["run", str(tmp_path / "r.toml")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("trainbridge: error: output.forces: ")
+    if extra:
+        (tmp_path / "c.toml").write_text(bridge + "[output]\nforces = true\n[check]\nline_speed_kmh = 300.0\n"
+                                         'deck = "prestressed-concrete"\ntrack = "ballasted"\n')
+        assert main(["check", str(tmp_path / "c.toml")]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and err[0].startswith("trainbridge: error: output.forces: ")
 
 
 def test_run_rows_carry_load_effects_unless_turned_off(tmp_path):

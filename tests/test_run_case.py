@@ -25,7 +25,7 @@ model = "tlm"
 values = [200.0, 250.0]
 
 [output]
-forces = true  # the rows of the contract with the load effects (off by default)
+forces = true  # the rows of the contract with the load effects (on by default; given here)
 """
 
 

@@ -620,6 +620,12 @@ def plan_check(
     b = probe.replace(damping=zeta)
     if line is not None:  # the deck with torsion again, seen from the loaded track
         b = _on_line_of(line, b, zeta)
+    if getattr(options, "forces", False):  # phi'dyn of the moments asked for: possible, or refused now
+        from .load_effects import unavailable
+
+        why = unavailable(b, get_model(model))
+        if why is not None:
+            raise InputError("output.forces", f"no phi'dyn of the bending moments for this check: {why}")
 
     speeds, n_speeds = _planned_speeds(line_speed, speed_step_kmh)
     return CheckJob(bridge=bridge, line=line, line_speed=line_speed, deck=deck, track=track,

@@ -43,13 +43,13 @@ def unavailable(bridge, model) -> str | None:
 
 
 def note(case, model) -> str | None:
-    """The one line of ``run`` about missing load effects: asked for and impossible, or a
-    deck from a mode file (whose moments need ``bridge.moment_file``); else ``None``."""
+    """The one line of ``run`` about missing load effects of a deck from a mode file (whose
+    moments need ``bridge.moment_file``); else ``None``. (``[output] forces = true`` where they
+    cannot be computed is refused when the case is read.)"""
     raw = getattr(case, "raw", None)
     out = raw.get("output") if isinstance(raw, dict) else None
-    asked = isinstance(out, dict) and out.get("forces") is True
     from_file = hasattr(case.bridge, "table") and hasattr(case.bridge, "positions")
-    if not (asked or (from_file and not (isinstance(out, dict) and out.get("forces") is False))):
+    if not from_file or (isinstance(out, dict) and out.get("forces") is False):
         return None
     why = unavailable(case.bridge, model) or (
         "two trains give rows of maxima only" if getattr(case, "second", None) is not None else None)

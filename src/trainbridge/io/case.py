@@ -252,6 +252,19 @@ def _load_effects_by_default(bridge, model, params, second, command) -> bool:
             and unavailable_reason(bridge) is None)
 
 
+def _refuse_impossible_forces(bridge, model, second) -> None:
+    """``[output] forces = true`` where the rows cannot carry them: one line saying why."""
+    from ..models import get_model
+    from ..solvers.forces import unavailable_reason
+
+    m = get_model(model)
+    why = (f"model {m.name} gives envelope estimates only, no time history to take forces from"
+           if not m.histories else ("two trains give rows of maxima only" if second is not None
+                                    else unavailable_reason(bridge)))
+    if why is not None:
+        raise InputError("output.forces", f"no bending moments or shear forces for this case: {why}")
+
+
 def _span_train(spec, t, params: dict):
     """``"hslm-b"`` -> its AxleTrain for the bridge length; other specs unchanged."""
     if spec != "hslm-b":
@@ -318,6 +331,8 @@ def parse_case(data: dict, base_dir=None, command: str = "run", path=None) -> Ca
     second = _second_train(tt, base, model, params)
     _check_outputs_for_model(model, params, options, second)
     _check_track_for_model(model, data.get("track"), options, second)
+    if command == "run" and cf.output is not None and cf.output.forces is True:
+        _refuse_impossible_forces(bridge, model, second)
     if (cf.output is None or cf.output.forces is None) and _load_effects_by_default(bridge, model, params, second,
                                                                                      command):
         import dataclasses

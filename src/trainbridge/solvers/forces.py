@@ -54,7 +54,8 @@ def unavailable_reason(structure) -> str | None:
     if hasattr(structure, "table") and hasattr(structure, "positions"):
         return ("modes from a file give no bending stiffness along the deck, so no bending moments "
                 "(give the modal moments in a second file of the same form, bridge.moment_file)")
-    return f"{type(structure).__name__} has no beam model for the internal forces"
+    return ("a deck with torsion modes (or another structure without one beam model along the "
+            "track) gives no influence lines for the internal forces")
 
 
 @dataclass(frozen=True)
