@@ -31,15 +31,8 @@ import dataclasses
 
 import numpy as np
 
-from ..solvers.forces import load_effects, unavailable_reason
+from ..solvers.forces import load_effects, unavailable, unavailable_reason
 from ..trains.axles import AxleTrain
-
-
-def unavailable(bridge, model) -> str | None:
-    """Why ``[output] forces`` gives nothing for ``bridge`` under ``model`` (``None``: it works)."""
-    if not model.histories:
-        return f"model {model.name} gives envelope estimates only, no time history to take forces from"
-    return unavailable_reason(bridge)
 
 
 def note(case, model) -> str | None:

@@ -244,23 +244,20 @@ def _load_effects_by_default(bridge, model, params, second, command) -> bool:
     false``: where they exist (a beam model or a given moment file, a model with time
     histories, one train). A moment file given is used by every command."""
     from ..models import get_model
-    from ..solvers.forces import unavailable_reason
+    from ..solvers.forces import unavailable
 
     if params.get("moment_file") is not None:  # given to be used
         return True
-    return (command == "run" and bridge is not None and second is None and get_model(model).histories
-            and unavailable_reason(bridge) is None)
+    return command == "run" and bridge is not None and second is None and unavailable(bridge, get_model(model)) is None
 
 
 def _refuse_impossible_forces(bridge, model, second) -> None:
     """``[output] forces = true`` where the rows cannot carry them: one line saying why."""
     from ..models import get_model
-    from ..solvers.forces import unavailable_reason
+    from ..solvers.forces import unavailable
 
-    m = get_model(model)
-    why = (f"model {m.name} gives envelope estimates only, no time history to take forces from"
-           if not m.histories else ("two trains give rows of maxima only" if second is not None
-                                    else unavailable_reason(bridge)))
+    why = unavailable(bridge, get_model(model)) or ("two trains give rows of maxima only" if second is not None
+                                                   else None)
     if why is not None:
         raise InputError("output.forces", f"no bending moments or shear forces for this case: {why}")
 

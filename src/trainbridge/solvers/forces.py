@@ -58,6 +58,14 @@ def unavailable_reason(structure) -> str | None:
             "track) gives no influence lines for the internal forces")
 
 
+def unavailable(structure, model) -> str | None:
+    """Why the load effects of ``structure`` under ``model`` (a registered model) cannot be
+    computed, ``None`` when they can: a model without time histories, or no beam model."""
+    if not model.histories:
+        return f"model {model.name} gives envelope estimates only, no time history to take forces from"
+    return unavailable_reason(structure)
+
+
 @dataclass(frozen=True)
 class ForceModel:
     """What the load effects of a structure are computed from: its static influence lines and its

@@ -259,8 +259,9 @@ def describe(case, command: str = "run", speed_step_kmh: float = 1.0) -> dict:
             parts.append(f"second train {case.second.train.name}")
         if kmh:
             parts.append(f"{min(kmh):g} km/h" if len(kmh) == 1 else f"{min(kmh):g}-{max(kmh):g} km/h")
-        if len(reading_points(case)) > 1:
-            parts.append(f"{len(reading_points(case))} reading points")
+        n_points = len(reading_points(case))
+        if n_points > 1:
+            parts.append(f"{n_points} reading points")
     return {
         "model": case.model,
         "notes": case_notes(case),
