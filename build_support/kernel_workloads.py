@@ -7,6 +7,10 @@ paper's interaction models (SIM, DIM with unilateral contact, track
 irregularities) so that every kernel and specialisation a user meets is in the
 cache. Shared by ``setup.py`` (compile at build) and ``benchmarks/bench_compile.py``.
 
+The speeds are thinned (a handful per command instead of every 1 km/h): a kernel compiles
+every function it calls at its first call, whatever the speed, so fewer speeds compile the same
+specialisations (the same cache files, checked) and spend less of the build computing.
+
 Run one group: ``python build_support/kernel_workloads.py NAME [NAME...]`` (the
 ``trainbridge`` package must be importable).
 """
@@ -16,6 +20,7 @@ from __future__ import annotations
 import contextlib
 import io
 import os
+import re
 import sys
 import tempfile
 import textwrap
@@ -46,7 +51,7 @@ model = "sim"
 [speeds]
 start = 200.0
 stop = 420.0
-step = 10.0
+step = 110.0
 """
 
 CASES = {
@@ -57,7 +62,7 @@ model = "moving-loads"
 [speeds]
 start = 100.0
 stop = 420.0
-step = 1.0
+step = 80.0
 """,
     "dim_eurostar": FIG1_DECK + """
 [train]
@@ -66,7 +71,7 @@ model = "dim"
 [speeds]
 start = 250.0
 stop = 400.0
-step = 5.0
+step = 50.0
 """,
     "check": """
 [bridge]
@@ -87,7 +92,7 @@ model = "dim"
 [analysis]
 contact = "unilateral"
 [speeds]
-values = [300.0, 360.0]
+values = [300.0]
 """,
 }
 
@@ -97,8 +102,14 @@ ROOT = Path(__file__).resolve().parent.parent
 def _argv(name: str, tmp: Path) -> list[str]:
     if name == "dimensionless":  # the dimensionless SIM of the paper's Figs. 6-8
         return ["dimensionless", "--ld", "0.75", "--eta", "1.5", "--mu", "0.02", "--json"]
-    if name == "three_span":
-        return ["run", str(ROOT / "examples" / "three_span.toml"), "--json"]
+    if name == "three_span":  # the example's deck and trains, fewer speeds
+        text = (ROOT / "examples" / "three_span.toml").read_text()
+        speeds = re.search(r"^step = [0-9.]+", text, re.M)
+        if speeds is None:
+            raise ValueError("examples/three_span.toml: no [speeds] step to thin out")
+        case = tmp / "three_span.toml"
+        case.write_text(text[: speeds.start()] + "step = 90.0" + text[speeds.end():])
+        return ["run", str(case), "--json"]
     case = tmp / f"{name}.toml"
     case.write_text(textwrap.dedent(CASES[name]))
     if name == "check":

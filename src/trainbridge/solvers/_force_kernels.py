@@ -593,9 +593,12 @@ def sine_sweep(speeds, t_ends, coarse, d, loads, length, W, Z, OM, cm, AL, BE, R
     tab = (none, none, none, np.zeros(1, np.int64), np.zeros(1, np.int64), np.zeros((1, M)),
            np.zeros((1, M)), np.zeros((1, M)))
     refined = 0
+    # the kind as a run-time integer: a literal 0 would compile the whole passage a second time,
+    # apart from the kind 1 (any shapes) that forces.py passes from Python
+    sine_kind = np.int64(0)
     for s in range(speeds.size):
         wmax = np.maximum(W[s], OM[s])
         t, ev = event_grid(t_ends[s], 2.0 * math.pi / (wmax[0] * coarse), xb, d, speeds[s])
-        refined += passage_extrema(0, t, ev, speeds[s], d, loads, length, W[s], Z[s], OM[s], cm, AL[s], BE[s],
+        refined += passage_extrema(sine_kind, t, ev, speeds[s], d, loads, length, W[s], Z[s], OM[s], cm, AL[s], BE[s],
                                    tab, R, xb, ell, coef, wmax, absolute, spp, out[s])
     return refined

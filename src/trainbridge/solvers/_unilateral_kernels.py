@@ -328,13 +328,15 @@ def integrate(
     smooth = rail.shape[0] == 0  # smooth rails: r = 0 everywhere
 
     # initial outputs
-    _outputs(out_mat, twist_mat, q, qdd, disp, acc, twist, 0)
+    # run-time integers and flags, not literals: a literal would compile a second specialisation
+    first = np.int64(0)
+    _outputs(out_mat, twist_mat, q, qdd, disp, acc, twist, first)
     delta[:] = delta_hist[0, :]
     for k in range(na):
         d = delta[k]
         force[k] = ch * d * math.sqrt(d) if d > 0.0 else 0.0
         force_hist[0, k] = force[k]
-    _offdiag_product(g_ptr, g_idx, g_val, force, goff, 0, na)
+    _offdiag_product(g_ptr, g_idx, g_val, force, goff, first, na)
     fprev[:] = force
     fref[:] = force
     if store:
@@ -369,7 +371,7 @@ def integrate(
             k0 += 1
         for k in range(k0, k1):
             x = speed * t1 - positions[k]
-            _eval_shapes(x, nm, sine_span, knots, tphi, tdphi, tddphi, phis, dphis, dphis, False)
+            _eval_shapes(x, nm, sine_span, knots, tphi, tdphi, tddphi, phis, dphis, dphis, np.bool_(False))
             for i in range(nm):
                 a_mat[i, k] = phis[i]
         if w0 < w1:
