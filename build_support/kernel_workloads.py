@@ -124,13 +124,14 @@ WORKLOADS = [
     "dimensionless",
 ]
 
-# two groups of about equal compile time, one process each at wheel build (setup.py), each
-# kernel module in one group only (bench_compile.py, CPU seconds on 2 cores: the travelling loads
-# 21 + 27 s, the dimensionless SIM 1 s; the coupled DIM/SIM 30 s, which the SIM workloads then
-# load, unilateral contact 21 s)
+# two groups of about equal compile time, one process each at wheel build; a kernel module is
+# compiled by one group only, the other loads it from the cache written meanwhile
+# (bench_compile.py, CPU seconds on 2 cores, 2026-12-24: sine travelling loads 18 s, their load
+# effects 17 s, unilateral contact 18 s; the coupled DIM/SIM 26 s, the any-shape travelling
+# loads 26 s). three_span's load effects use the kernels the envelope compiled 20 s before.
 GROUPS = (
-    ["envelope", "check", "three_span", "dimensionless"],
-    ["dim_eurostar", "sim", "sim_3modes", "dim_unilateral"],
+    ["envelope", "dim_unilateral", "check"],
+    ["dim_eurostar", "sim", "sim_3modes", "dimensionless", "three_span"],
 )
 
 

@@ -12,6 +12,7 @@ only by :meth:`~PassageResult.plot`.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -95,38 +96,44 @@ class PassageResult:
             return np.ones((self.time.size, self.axle_loads.size))
         return self.contact_forces / self.axle_loads[None, :]
 
-    def _ratios_on_bridge(self) -> np.ndarray:
-        return np.where(self.on_bridge, self.contact_force_ratios, np.nan)
+    @cached_property
+    def _axle_extremes(self) -> tuple[np.ndarray, np.ndarray]:
+        """Smallest and largest ``F_k/P_k`` of every axle while on the bridge, computed once
+        (``+inf`` and ``-inf`` for an axle never on it)."""
+        on = self.on_bridge
+        r = self.contact_force_ratios
+        return (np.fmin.reduce(np.where(on, r, np.inf), axis=0),
+                np.fmax.reduce(np.where(on, r, -np.inf), axis=0))
 
     @property
     def min_contact_force_ratio(self) -> float:
         """Smallest ``F_k/P_k`` over all axles while on the bridge."""
         if self.contact_forces is None:
             return 1.0
-        return float(np.nanmin(self._ratios_on_bridge()))
+        lo = self._axle_extremes[0].min()
+        return float(lo) if np.isfinite(lo) else float("nan")
 
     @property
     def max_contact_force_ratio(self) -> float:
         """Largest ``F_k/P_k`` over all axles while on the bridge."""
         if self.contact_forces is None:
             return 1.0
-        return float(np.nanmax(self._ratios_on_bridge()))
+        hi = self._axle_extremes[1].max()
+        return float(hi) if np.isfinite(hi) else float("nan")
 
     @property
     def min_contact_force_axle(self) -> int:
         """Axle number (from 1) where the minimum contact force occurs (1 for TLM)."""
         if self.contact_forces is None:
             return 1
-        r = self._ratios_on_bridge()
-        per_axle = np.nanmin(np.where(np.isnan(r), np.inf, r), axis=0)
-        return int(np.argmin(per_axle)) + 1
+        return int(np.argmin(self._axle_extremes[0])) + 1
 
     def axle_min_contact_force_ratio(self, axle: int) -> float:
         """Minimum ``F/P`` of axle number ``axle`` (from 1) while on the bridge."""
         if self.contact_forces is None:
             return 1.0
-        col = self._ratios_on_bridge()[:, axle - 1]
-        return float(np.nanmin(col))
+        lo = self._axle_extremes[0][axle - 1]
+        return float(lo) if np.isfinite(lo) else float("nan")
 
     # -- bridge response -----------------------------------------------------
     @property
