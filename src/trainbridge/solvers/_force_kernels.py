@@ -490,7 +490,7 @@ def _refine(kind, n, ns, t, speed, d, loads, length, w, z, Om, cm, al, be, tab, 
             Ya[r, 1] = Yb[r, 1]
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def passage_extrema(kind, t, event, speed, d, loads, length, w, z, Om, cm, al, be, tab, R,
                     xb, ell, coef, wmax, absolute, spp, res):
     """Largest and smallest value of every output over the passage into ``res[r, 0:2]``.
@@ -549,7 +549,7 @@ def passage_extrema(kind, t, event, speed, d, loads, length, w, z, Om, cm, al, b
     return refined
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def event_grid(t_end, h, xb, d, speed):
     """Equal steps of at most ``h`` over ``[0, t_end]`` and the events inside (axle ``k`` on the
     breakpoint ``xb[b]`` at ``(xb[b] + d[k]) / V``), merged where closer than 1e-9 h (the merged
@@ -579,26 +579,3 @@ def event_grid(t_end, h, xb, d, speed):
             out_t[c] = tj
         out_e[c] = out_e[c] or tag[order[j]]
     return out_t[: c + 1], out_e[: c + 1]
-
-
-@njit(cache=True)
-def sine_sweep(speeds, t_ends, coarse, d, loads, length, W, Z, OM, cm, AL, BE, R, xb, ell, coef, absolute,
-               spp, out):
-    """:func:`passage_extrema` of sine modes at every speed into ``out[s]`` (per speed: detuned
-    ``W[s]``, ``Z[s]``, driving ``OM[s]``, particular ``AL[s], BE[s]``; the coarse step of
-    ``coarse`` samples per period of the first mode's fastest component). Returns the number of
-    intervals refined."""
-    M = cm.size
-    none = np.zeros(1)
-    tab = (none, none, none, np.zeros(1, np.int64), np.zeros(1, np.int64), np.zeros((1, M)),
-           np.zeros((1, M)), np.zeros((1, M)))
-    refined = 0
-    # the kind as a run-time integer: a literal 0 would compile the whole passage a second time,
-    # apart from the kind 1 (any shapes) that forces.py passes from Python
-    sine_kind = np.int64(0)
-    for s in range(speeds.size):
-        wmax = np.maximum(W[s], OM[s])
-        t, ev = event_grid(t_ends[s], 2.0 * math.pi / (wmax[0] * coarse), xb, d, speeds[s])
-        refined += passage_extrema(sine_kind, t, ev, speeds[s], d, loads, length, W[s], Z[s], OM[s], cm, AL[s], BE[s],
-                                   tab, R, xb, ell, coef, wmax, absolute, spp, out[s])
-    return refined

@@ -36,6 +36,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import math
+
 import numpy as np
 
 from ..structures.influence import BeamInfluence
@@ -433,8 +435,11 @@ class ExtremaPlan:
 
     def sweep(self, train, speeds, samples_per_period: int = SAMPLES_PER_PERIOD,
               coarse: float = COARSE_SAMPLES) -> list[LoadEffects]:
-        """:func:`passage_extrema` of ``train`` at every speed [m/s] (sine modes: one kernel call)."""
+        """:func:`passage_extrema` of ``train`` at every speed [m/s], the speeds on numba's threads."""
+        import numba
+
         from . import _force_kernels as k
+        from ._compile import in_threads
         from .moving_loads import _particular, analysis_duration
 
         st = self.structure
@@ -448,21 +453,32 @@ class ExtremaPlan:
         ell = np.ascontiguousarray(np.diff(self.xb))
         t_ends = np.array([analysis_duration(st, train, float(s)) for s in v])
         res = np.zeros((v.size, self.R.shape[0], 2))
+        spp = int(samples_per_period)
         if self.sine:
-            W, Z, OM = _sine_constants(st, v)
+            W, Z, OM = (np.ascontiguousarray(a) for a in _sine_constants(st, v))
             AL, BE = (np.ascontiguousarray(a) for a in _particular(W, Z, OM))
-            k.sine_sweep(v, t_ends, float(coarse), d, P, L, W, Z, OM, cm, AL, BE, self.R, self.xb, ell,
-                         self.coef, absolute, int(samples_per_period), res)
+            tab = _no_table(M)
+
+            def one(j):  # forcing in closed form (kind 0), coarse grid on the first mode
+                wmax = np.maximum(W[j], OM[j])
+                t, event = k.event_grid(float(t_ends[j]), 2.0 * math.pi / (wmax[0] * float(coarse)), self.xb, d,
+                                        float(v[j]))
+                k.passage_extrema(0, t, event, float(v[j]), d, P, L, W[j], Z[j], OM[j], cm, AL[j], BE[j], tab,
+                                  self.R, self.xb, ell, self.coef, wmax, absolute, spp, res[j])
         else:
             w, z = np.asarray(st.omegas, float), np.asarray(st.dampings, float)
             zero = np.zeros(M)
-            for j, V in enumerate(v):
+
+            def one(j):  # forcing by cubic Hermite on the shape table (kind 1)
+                V = float(v[j])
                 wmax = np.maximum(w, self.k_modes * V)
                 h_force = (384.0 * FORCING_TOLERANCE) ** 0.25 / (float(self.k_modes.max()) * V)
                 h = min(2.0 * np.pi / (float(wmax[0]) * float(coarse)), h_force)
-                t, event = k.event_grid(float(t_ends[j]), h, self.xb, d, float(V))
-                k.passage_extrema(1, t, event, float(V), d, P, L, w, z, zero, cm, zero, zero, self.table, self.R,
-                                  self.xb, ell, self.coef, wmax, absolute, int(samples_per_period), res[j])
+                t, event = k.event_grid(float(t_ends[j]), h, self.xb, d, V)
+                k.passage_extrema(1, t, event, V, d, P, L, w, z, zero, cm, zero, zero, self.table, self.R,
+                                  self.xb, ell, self.coef, wmax, absolute, spp, res[j])
+        # the kernel releases the GIL: the speeds on numba's threads, each writing its own row
+        in_threads(one, v.size, int(min(numba.get_num_threads(), v.size)))
         return [self._effects(r) for r in res]
 
     def _effects(self, res) -> LoadEffects:
@@ -501,6 +517,14 @@ def passage_extrema(structure, train, speed: float, points_m,
     the side with the larger ``|V|`` where a point is a support.
     """
     return ExtremaPlan.of(structure, points_m).extrema(train, speed, samples_per_period, coarse)
+
+
+def _no_table(M: int) -> tuple:
+    """The shape table's place in :func:`passage_extrema` for sine modes (not read there), of the
+    types of a real one, so that both kinds run the one compiled kernel."""
+    none = np.zeros(1)
+    idx = np.zeros(1, np.int64)
+    return (none, none, none, idx, idx, np.zeros((1, M)), np.zeros((1, M)), np.zeros((1, M)))
 
 
 def _sine_constants(structure, speeds) -> tuple:
