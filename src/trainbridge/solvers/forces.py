@@ -34,9 +34,8 @@ modal arrays ``(..., M)`` in mode order.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
