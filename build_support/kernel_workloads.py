@@ -124,11 +124,11 @@ WORKLOADS = [
     "dimensionless",
 ]
 
-# two groups of about equal compile time, one process each at wheel build; a kernel module is
-# compiled by one group only, the other loads it from the cache written meanwhile
-# (bench_compile.py, CPU seconds on 2 cores, 2026-12-24: sine travelling loads 18 s, their load
-# effects 17 s, unilateral contact 18 s; the coupled DIM/SIM 26 s, the any-shape travelling
-# loads 26 s). three_span's load effects use the kernels the envelope compiled 20 s before.
+# two groups of about equal compile time, one process each at wheel build (CPU seconds of each
+# workload in these groups, 2026-12-24: the envelope 39 (sine travelling loads and their load
+# effects), unilateral contact 22; the DIM 33 (coupled DIM/SIM, which the SIM workloads then
+# load), three_span 28 (any-shape travelling loads; its load effects are the kernels the envelope
+# wrote 20 s before). A kernel module is compiled in one group only.
 GROUPS = (
     ["envelope", "dim_unilateral", "check"],
     ["dim_eurostar", "sim", "sim_3modes", "dimensionless", "three_span"],
