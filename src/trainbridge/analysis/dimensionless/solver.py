@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from functools import cached_property
 
 import numpy as np
 
@@ -46,14 +47,18 @@ class DimensionlessResult:
     ratios : ndarray, shape (nt, N)
         Normalized contact forces ``F_k/P`` [-] (compression positive).
     on_bridge : ndarray of bool, shape (nt, N)
-        Axle ``k`` on the bridge at ``tau``.
+        Axle ``k`` on the bridge at ``tau`` (computed when first read).
     """
 
     parameters: DimensionlessParameters
     tau: np.ndarray
     xi: np.ndarray
     ratios: np.ndarray
-    on_bridge: np.ndarray
+
+    @cached_property
+    def on_bridge(self) -> np.ndarray:
+        """Boolean mask ``(nt, N)``: axle ``k`` on the bridge at ``tau``."""
+        return _on_bridge(self.tau, self.parameters.entry_times(), self.alpha)
 
     @property
     def alpha(self) -> float:
@@ -63,7 +68,8 @@ class DimensionlessResult:
     def axle_min_contact_force_ratio(self, axle: int) -> float:
         """Minimum ``F/P`` of axle ``axle`` (from 1) while it is on the bridge."""
         k = _check_axle(axle, self.parameters.n_axles) - 1
-        return float(np.min(self.ratios[self.on_bridge[:, k], k]))
+        on = _on_bridge(self.tau, self.parameters.entry_times()[k : k + 1], self.alpha)[:, 0]
+        return float(np.min(self.ratios[on, k]))
 
     @property
     def min_contact_force_ratio(self) -> float:
@@ -135,4 +141,4 @@ def simulate(
     tau = np.arange(n_steps + 1) * h
     tau[-1] = tau_end
     p_used = replace(p, alpha=alpha)
-    return DimensionlessResult(p_used, tau, xi, ratios, _on_bridge(tau, tau_k, alpha))
+    return DimensionlessResult(p_used, tau, xi, ratios)
