@@ -120,6 +120,7 @@ def on_compile_start(callback) -> None:
 _COLD_SECONDS = {
     "_sine_load_kernels": 20.0,
     "_general_load_kernels": 30.0,
+    "_force_kernels": 15.0,
     "_coupled_kernels": 30.0,
     "_unilateral_kernels": 20.0,
     "_kernel": 5.0,
