@@ -90,6 +90,21 @@ def _web_dim(tb, env, cwd, case_text):
         proc.wait(30)
 
 
+ISSUE_SPEEDS = {
+    "envelope": "[speeds]\nstart = 100.0\nstop = 420.0\nstep = 1.0\n",  # 321 speeds x 10 trains
+    "dim_eurostar": "[speeds]\nstart = 250.0\nstop = 400.0\nstep = 5.0\n",  # 31 speeds
+}
+"""The issue's speeds (the build's workloads run the same cases at a few speeds only)."""
+
+
+def _issue_case(name: str) -> str:
+    """The case of the build workload ``name`` with the issue's speeds."""
+    text = textwrap.dedent(kw.CASES[name])
+    if name in ISSUE_SPEEDS:
+        text = text[: text.index("[speeds]")] + ISSUE_SPEEDS[name]
+    return text
+
+
 def main(argv) -> int:
     keep = argv[argv.index("--keep") + 1] if "--keep" in argv else None
     wheel = argv[argv.index("--wheel") + 1] if "--wheel" in argv else None
@@ -121,7 +136,7 @@ def main(argv) -> int:
     cmds = {}
     for name in ("envelope", "dim_eurostar", "check"):
         p = cases / f"{name}.toml"
-        p.write_text(textwrap.dedent(kw.CASES[name]))
+        p.write_text(_issue_case(name))
         cmds[name] = [str(tb), "check" if name == "check" else "run", str(p), "--json"]
     cmds["three_span"] = [str(tb), "run", str(src / "examples" / "three_span.toml"), "--json"]
     labels = {"envelope": "HSLM-A envelope, 3 210 passages, README deck",
@@ -134,7 +149,7 @@ def main(argv) -> int:
         same = _same(out1, out2)
         rows.append((labels[name], t1, t2, same))
         print(f"  {name}: {t1:.2f} s / {t2:.2f} s", flush=True)
-    (times, bodies) = _web_dim(tb, env, work, textwrap.dedent(kw.CASES["dim_eurostar"]))
+    (times, bodies) = _web_dim(tb, env, work, _issue_case("dim_eurostar"))
     rows.append(("web app, first DIM run in a new server", times[0], times[1], _same(bodies[0], bodies[1])))
     t_rep, _ = _timed([str(tb), "reproduce", "all", "--out", str(work / "figures")], env, work)
     up1 = os.getloadavg()
