@@ -145,17 +145,41 @@ def _cholesky(a, n, out, c):
             out[c, i, j] = 0.0
 
 
+@njit(cache=True, _nrt=False)
+def _nonzeros(a, c, n, pat):
+    """The pattern of the Cholesky factor ``L = a[c]`` (n x n) for :func:`_chol_solve`: row ``i``'s
+    columns ``k < i`` with ``L[i, k] != 0`` into ``pat[c, 0, i, 1:]`` and the rows ``k > i`` with
+    ``L[k, i] != 0`` into ``pat[c, 1, i, 1:]`` (ascending), their numbers into ``pat[c, :, i, 0]``."""
+    for i in range(n):
+        m = 0
+        for k in range(i):
+            if a[c, i, k] != 0.0:
+                m += 1
+                pat[c, 0, i, m] = k
+        pat[c, 0, i, 0] = m
+        m = 0
+        for k in range(i + 1, n):
+            if a[c, k, i] != 0.0:
+                m += 1
+                pat[c, 1, i, m] = k
+        pat[c, 1, i, 0] = m
+
+
 @njit(cache=True, _nrt=False, inline="always")
-def _chol_solve(lo, c, n, x):
-    """Solve ``(L L^T) x = b`` in place (``x`` holds b on entry), ``L = lo[c]`` (n x n)."""
+def _chol_solve(lo, pat, c, n, x):
+    """Solve ``(L L^T) x = b`` in place (``x`` holds b on entry), ``L = lo[c]`` (n x n), over the
+    nonzeros of ``L`` only (``pat`` from :func:`_nonzeros`; in the same order as the dense solve:
+    a skipped term is an exact zero, so the result is the dense solve's to the last bit)."""
     for i in range(n):
         s = x[i]
-        for k in range(i):
+        for e in range(1, pat[c, 0, i, 0] + 1):
+            k = pat[c, 0, i, e]
             s -= lo[c, i, k] * x[k]
         x[i] = s / lo[c, i, i]
     for i in range(n - 1, -1, -1):
         s = x[i]
-        for k in range(i + 1, n):
+        for e in range(1, pat[c, 1, i, 0] + 1):
+            k = pat[c, 1, i, e]
             s -= lo[c, k, i] * x[k]
         x[i] = s / lo[c, i, i]
 
@@ -210,7 +234,7 @@ def parabola_extremum(a, b, y0, y1, y2, sgn):
     return y1 + beta * t + c2 * t * t
 
 
-def workspace(omega, steps, nc, ntm, nwm, loads):
+def workspace(omega, steps, nc, ntm, nwm, loads, nbm=1):
     """The work arrays of one passage, grouped as :func:`passage` takes them (allocated here, in
     Python, so that no kernel allocates)."""
     nm = omega.size
@@ -225,11 +249,13 @@ def workspace(omega, steps, nc, ntm, nwm, loads):
     tables = (z((nm, 8)), z((n_read, nm, 5, 2)), z((nm, 5)), z((n_read, nm, 4)), z(4), z(nm, dtype=np.int64),
               z((n_read, nm, 4)))
     comps = (z(nc, dtype=np.int64), z(nc), z(nc), z((nc, nwm), dtype=np.bool_), z((nc, ntm, ntm)),
-             z((nc, ntm, nwm)), z((nc, nwm, ntm)), z((nc, nwm, nwm)), z((nc, nwm, nwm)), z((ntm, ntm)), z(ntm))
+             z((nc, ntm, nwm)), z((nc, nwm, ntm)), z((nc, nwm, nwm)), z((nc, nwm, nwm)), z((ntm, ntm)), z(ntm),
+             z((nc, 2, ntm, ntm + 1), dtype=np.int64), z((nc, nbm, ntm + 1), dtype=np.int64),
+             z((nc, nwm, ntm + 1), dtype=np.int64), z((nc, 2, nwm + 1), dtype=np.int64))
+    # ..., nonzeros of L, of the car bodies, of C_tw/K_tw; the wheels on the bridge and those with kinematics
     vehicle = tuple(z((nc, ntm)) for _ in range(6))  # z_t, z_t', z_t'', predictors, rhs
     wheels = tuple(z((nc, nwm, nm)) for _ in range(6))  # A, B, D and the sensitivities Z0, Z1, Z2
-    kin = (z((nc, nwm), dtype=np.bool_), z((nc, nwm), dtype=np.bool_), z((nc, nwm)), z((nc, nwm)),
-           z((nc, nwm)), z(nwm), z(nwm), z(nwm), z(nwm))
+    kin = (z((nc, nwm)), z((nc, nwm)), z((nc, nwm)), z(nwm), z(nwm), z(nwm), z(nwm))
     force = (z((nm, 5)), z((nc, nwm, nm)), z((nc, nwm, nm)), z((nc, nwm, nm)), z((nc, nwm), dtype=np.bool_),
              loads.copy(), loads.copy(), loads.copy(), z(n_axles, dtype=np.int64))
     scratch = tuple(z(nm) for _ in range(5))  # phi, phi', phi'' at a wheel; phi, phi' at its step start
@@ -248,6 +274,30 @@ def _windows(d, comp_nw, comp_w, speed, length, t_in, t_out):
             dmax = max(dmax, d[k])
         t_in[c] = dmin / speed
         t_out[c] = (dmax + length) / speed
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _vehicle_nonzeros(veh, cgp, twp):
+    """The nonzeros of the constant vehicle matrices that every step multiplies: per component and
+    car body ``b`` the DOFs ``i`` with ``cg[c, b, i] != 0`` into ``cgp[c, b, 1:]``, per wheel ``j``
+    the DOFs with ``C_tw[c, i, j]`` or ``K_tw[c, i, j] != 0`` into ``twp[c, j, 1:]`` (ascending;
+    their numbers at index 0). The products skip the other terms: exact zeros."""
+    comp_nt, comp_nw, Ctw, Ktw, cg_n, cg = veh[0], veh[1], veh[6], veh[7], veh[16], veh[17]
+    for c in range(comp_nt.size):
+        for b in range(cg_n[c]):
+            m = 0
+            for i in range(comp_nt[c]):
+                if cg[c, b, i] != 0.0:
+                    m += 1
+                    cgp[c, b, m] = i
+            cgp[c, b, 0] = m
+        for j in range(comp_nw[c]):
+            m = 0
+            for i in range(comp_nt[c]):
+                if Ctw[c, i, j] != 0.0 or Ktw[c, i, j] != 0.0:
+                    m += 1
+                    twp[c, j, m] = i
+            twp[c, j, 0] = m
 
 
 @njit(cache=True, nogil=True, _nrt=False)
@@ -303,7 +353,8 @@ def _vehicle_matrices(veh, d, speed, length, t0, h, count, has_track, keep_all, 
     ``R = W^T S^-1``, ``CQ = C_ww - R C_tw``, ``KQ = K_ww - R K_tw`` (``W = h/2 C_tw + h^2/4 K_tw``)."""
     comp_nt, comp_nw, comp_w, Mtt, Ctt, Ktt, Ctw, Ktw = veh[0], veh[1], veh[2], veh[3], veh[4], veh[5], veh[6], veh[7]
     Cww, Kww = veh[9], veh[10]
-    alist, t_in, t_out, onI, Lf, W, R, CQ, KQ, Stmp, y = comps
+    alist, t_in, t_out, onI, Lf, W, R, CQ, KQ, Stmp, y, lpat = comps[:12]
+    wl = comps[14]
     b = 0.25 * h * h
     g = 0.5 * h
     n_act = 0
@@ -321,14 +372,29 @@ def _vehicle_matrices(veh, d, speed, length, t0, h, count, has_track, keep_all, 
         nw = comp_nw[c]
         # wheels on the bridge in this interval (constant: entries and exits are grid points)
         tm = t0 + 0.5 * count * h
+        # and their lists: wl[c, 0] the wheels on the bridge, wl[c, 1] those whose kinematics enter
+        # the vehicle (on the bridge, or every wheel on a rail profile); the count at index 0
+        n_on = 0
+        n_kin = 0
         for j in range(nw):
             x = speed * tm - d[comp_w[c, j]]
             onI[c, j] = x >= 0.0 and x <= length
+            if onI[c, j]:
+                n_on += 1
+                wl[c, 0, n_on] = j
+            else:
+                valid0[c, j] = False
+            if onI[c, j] or has_track:
+                n_kin += 1
+                wl[c, 1, n_kin] = j
+        wl[c, 0, 0] = n_on
+        wl[c, 1, 0] = n_kin
         for i in range(nt):
             for j in range(nt):
                 Stmp[i, j] = Mtt[c, i, j] + g * Ctt[c, i, j] + b * Ktt[c, i, j]
         if nt > 0:
             _cholesky(Stmp, nt, Lf, c)
+            _nonzeros(Lf, c, nt, lpat)
         for i in range(nt):
             for j in range(nw):
                 W[c, i, j] = g * Ctw[c, i, j] + b * Ktw[c, i, j]
@@ -337,7 +403,7 @@ def _vehicle_matrices(veh, d, speed, length, t0, h, count, has_track, keep_all, 
                 continue
             for i in range(nt):
                 y[i] = W[c, i, j]
-            _chol_solve(Lf, c, nt, y)
+            _chol_solve(Lf, lpat, c, nt, y)
             for i in range(nt):
                 R[c, j, i] = y[i]
         for j in range(nw):
@@ -386,14 +452,15 @@ def _free_step(modes, exact_modes, h, coef, bridge, affine, system):
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline=STEP_INLINE)
-def _wheel_forcing(comp_nw, comp_w, d, speed, length, shape, kin_exact, exact_modes, t_start, t1, h, h_last,
-                   alist, n_act, onI, wheels, force, scratch):
+def _wheel_forcing(comp_w, d, speed, length, shape, kin_exact, exact_modes, t_start, t1, h, h_last,
+                   alist, n_act, comps, wheels, force, scratch):
     """Mode shapes at the wheels on the bridge at the step end (and, with the exact kinematics,
     ``V phi'``, ``V^2 phi''``); with the exact modal step, the in-step force correction ``cpoly``
     of every mode (see :func:`passage`)."""
     sine_span, knots, tphi, tdphi, tddphi = shape
     Aw, Bw, Dw = wheels[0], wheels[1], wheels[2]
     cpoly, ph0, dph0, dph1, valid0 = force[0], force[1], force[2], force[3], force[4]
+    wl = comps[14]
     f_last, f_prev = force[5], force[6]
     phi, dphi, ddphi, phs, dphs = scratch
     nm = phi.size
@@ -404,10 +471,8 @@ def _wheel_forcing(comp_nw, comp_w, d, speed, length, shape, kin_exact, exact_mo
     hv = h * speed
     for ia in range(n_act):
         c = alist[ia]
-        for j in range(comp_nw[c]):
-            if not onI[c, j]:
-                valid0[c, j] = False
-                continue
+        for e in range(1, wl[c, 0, 0] + 1):  # the wheels on the bridge (the others: valid0 False)
+            j = wl[c, 0, e]
             k = comp_w[c, j]
             x = speed * t1 - d[k]
             _eval_shapes(x, nm, sine_span, knots, tphi, tdphi, tddphi, phi, dphi, ddphi, kin_exact or exact_modes)
@@ -470,15 +535,15 @@ def _assemble(veh, loads, speed, h, istep, kin_exact, has_track, track, alist, n
     """Vehicle predictors, predicted wheel kinematics and the vehicle right-hand sides; for the
     wheels on the bridge the condensed contact forces with ``f = 0`` (into the rhs of the end modal
     forces) and their sensitivity to ``f`` (into the matrix): ``(I + sum_j a_j T_j) f = sum_j a_j g_j``."""
-    comp_nt, comp_nw, comp_w = veh[0], veh[1], veh[2]
+    comp_nt, comp_w = veh[0], veh[2]
     Ctw, Ktw, Mww, Cww, Kww = veh[6], veh[7], veh[8], veh[9], veh[10]
     nz_n, nz_i, nz_l, nz_c, nz_k = veh[11], veh[12], veh[13], veh[14], veh[15]
     r0, r1, r2 = track
-    onI, R, CQ, KQ = comps[3], comps[6], comps[7], comps[8]
+    onI, R, CQ, KQ, twp, wl = comps[3], comps[6], comps[7], comps[8], comps[13], comps[14]
     ut, vt, at, utp, vtp, rhst = vehicle
     Aw, Bw, Dw, Z0, Z1, Z2 = wheels
     U0, V0, A0, s0, s1, s2 = affine[0], affine[1], affine[2], affine[3], affine[4], affine[5]
-    onw, kinm, zp, zdp, zddp, gw = kin[0], kin[1], kin[2], kin[3], kin[4], kin[5]
+    zp, zdp, zddp = kin[0], kin[1], kin[2]
     sysm, rhsq, ex = system[0], system[1], system[6]
     nm = rhsq.size
     for i in range(nm):
@@ -489,13 +554,12 @@ def _assemble(veh, loads, speed, h, istep, kin_exact, has_track, track, alist, n
     for ia in range(n_act):
         c = alist[ia]
         nt = comp_nt[c]
-        nw = comp_nw[c]
         predict_row(ut, vt, at, c, nt, h, utp, vtp)
-        # wheel kinematics (predicted)
-        for j in range(nw):
+        # wheel kinematics (predicted), of the wheels in wl[c, 1] (the others do not enter)
+        for e in range(1, wl[c, 1, 0] + 1):
+            j = wl[c, 1, e]
             k = comp_w[c, j]
             on = onI[c, j]
-            onw[c, j] = on
             z = 0.0
             zd = 0.0
             zdd = 0.0
@@ -523,38 +587,42 @@ def _assemble(veh, loads, speed, h, istep, kin_exact, has_track, track, alist, n
             zp[c, j] = z
             zdp[c, j] = zd
             zddp[c, j] = zdd
-            kinm[c, j] = on or has_track
-        # vehicle right-hand side
+        # vehicle right-hand side (the nonzeros of C_tt, K_tt row by row, summed in a register;
+        # of C_tw, K_tw the nonzeros: a skipped term is an exact zero)
         for i in range(nt):
             rhst[c, i] = 0.0
-        for e in range(nz_n[c]):
+        e = 0
+        ne = nz_n[c]
+        while e < ne:
             i = nz_i[c, e]
-            l = nz_l[c, e]
-            rhst[c, i] -= nz_c[c, e] * vtp[c, l] + nz_k[c, e] * utp[c, l]
-        for j in range(nw):
-            if kinm[c, j]:
-                for i in range(nt):
-                    rhst[c, i] -= Ctw[c, i, j] * zdp[c, j] + Ktw[c, i, j] * zp[c, j]
+            s = 0.0
+            while e < ne and nz_i[c, e] == i:
+                l = nz_l[c, e]
+                s -= nz_c[c, e] * vtp[c, l] + nz_k[c, e] * utp[c, l]
+                e += 1
+            rhst[c, i] = s
+        for ej in range(1, wl[c, 1, 0] + 1):
+            j = wl[c, 1, ej]
+            for e in range(1, twp[c, j, 0] + 1):
+                i = twp[c, j, e]
+                rhst[c, i] -= Ctw[c, i, j] * zdp[c, j] + Ktw[c, i, j] * zp[c, j]
         # wheels on the bridge: condensed forces and matrix
-        for j in range(nw):
-            if not onw[c, j]:
-                continue
+        for ej in range(1, wl[c, 0, 0] + 1):
+            j = wl[c, 0, ej]
             k = comp_w[c, j]
             f = loads[k]
-            for l in range(nw):
-                if kinm[c, l]:
-                    f -= Mww[c, j, l] * zddp[c, l] + Cww[c, j, l] * zdp[c, l] + Kww[c, j, l] * zp[c, l]
+            for el in range(1, wl[c, 1, 0] + 1):
+                l = wl[c, 1, el]
+                f -= Mww[c, j, l] * zddp[c, l] + Cww[c, j, l] * zdp[c, l] + Kww[c, j, l] * zp[c, l]
             for i in range(nt):
                 f -= Ctw[c, i, j] * vtp[c, i] + Ktw[c, i, j] * utp[c, i] + R[c, j, i] * rhst[c, i]
-            gw[j] = f
             for i in range(nm):
                 rhsq[i] += Aw[c, j, i] * f
             # sensitivity of this contact force to the end modal forces
             for m in range(nm):
                 ex[m] = 0.0
-            for l in range(nw):
-                if not onw[c, l]:
-                    continue
+            for el in range(1, wl[c, 0, 0] + 1):
+                l = wl[c, 0, el]
                 cm = Mww[c, j, l]
                 cc = CQ[c, j, l]
                 ck = KQ[c, j, l]
@@ -594,11 +662,11 @@ def _vehicle_update(veh, loads, speed, h, h_last, istep, kin_exact, exact_modes,
     Ctw, Ktw, Mww, Cww, Kww = veh[6], veh[7], veh[8], veh[9], veh[10]
     cg_n, cg = veh[16], veh[17]
     r0, r1, r2 = track
-    Lf, y = comps[4], comps[10]
+    onI, Lf, y, lpat, cgp, twp, wl = comps[3], comps[4], comps[10], comps[11], comps[12], comps[13], comps[14]
     ut, vt, at, utp, vtp, rhst = vehicle
     Aw, Bw, Dw, Z0, Z1 = wheels[0], wheels[1], wheels[2], wheels[3], wheels[4]
     uq, vq, aq = bridge[0], bridge[1], bridge[2]
-    onw, kinm, zw, zdw, zddw = kin[0], kin[1], kin[6], kin[7], kin[8]
+    zw, zdw, zddw = kin[4], kin[5], kin[6]
     f_last, f_prev, f_prev2, n_on = force[5], force[6], force[7], force[8]
     nm = rhsq.size
     for ia in range(n_act):
@@ -607,30 +675,32 @@ def _vehicle_update(veh, loads, speed, h, h_last, istep, kin_exact, exact_modes,
         nw = comp_nw[c]
         for i in range(nt):
             y[i] = rhst[c, i]
-        for j in range(nw):
-            if not onw[c, j]:
-                continue
+        for ej in range(1, wl[c, 0, 0] + 1):
+            j = wl[c, 0, ej]
             sv = 0.0
             sd = 0.0
             for m in range(nm):
                 sv += Z1[c, j, m] * rhsq[m]
                 sd += Z0[c, j, m] * rhsq[m]
-            for i in range(nt):
+            for e in range(1, twp[c, j, 0] + 1):
+                i = twp[c, j, e]
                 y[i] -= Ctw[c, i, j] * sv + Ktw[c, i, j] * sd
         if nt > 0:
-            _chol_solve(Lf, c, nt, y)
+            _chol_solve(Lf, lpat, c, nt, y)
         correct_row(utp, vtp, y, c, nt, h, ut, vt, at)
         for bb in range(cg_n[c]):
             s = 0.0
-            for i in range(nt):
+            for e in range(1, cgp[c, bb, 0] + 1):
+                i = cgp[c, bb, e]
                 s += cg[c, bb, i] * at[c, i]
             summary[6] = max(summary[6], abs(s))
-        for j in range(nw):
+        for ej in range(1, wl[c, 1, 0] + 1):
+            j = wl[c, 1, ej]
             k = comp_w[c, j]
             z = 0.0
             zd = 0.0
             zdd = 0.0
-            if onw[c, j]:
+            if onI[c, j]:
                 for m in range(nm):
                     z += Aw[c, j, m] * uq[m]
                     zd += Aw[c, j, m] * vq[m]
@@ -645,19 +715,20 @@ def _vehicle_update(veh, loads, speed, h, h_last, istep, kin_exact, exact_modes,
             zw[j] = z
             zdw[j] = zd
             zddw[j] = zdd
-        for j in range(nw):
-            if not (record or onw[c, j]):
-                continue
+        # the contact forces of the wheels on the bridge (with histories: of every wheel)
+        for ej in range(nw if record else wl[c, 0, 0]):
+            j = ej if record else wl[c, 0, ej + 1]
             k = comp_w[c, j]
             f = loads[k]
-            for l in range(nw):
-                if kinm[c, l]:
-                    f -= Mww[c, j, l] * zddw[l] + Cww[c, j, l] * zdw[l] + Kww[c, j, l] * zw[l]
-            for i in range(nt):
+            for el in range(1, wl[c, 1, 0] + 1):
+                l = wl[c, 1, el]
+                f -= Mww[c, j, l] * zddw[l] + Cww[c, j, l] * zdw[l] + Kww[c, j, l] * zw[l]
+            for e in range(1, twp[c, j, 0] + 1):
+                i = twp[c, j, e]
                 f -= Ctw[c, i, j] * vt[c, i] + Ktw[c, i, j] * ut[c, i]
             if record:
                 f_out[istep, k] = f
-            if onw[c, j]:
+            if onI[c, j]:
                 f_prev2[k] = f_prev[k]
                 f_prev[k] = f_last[k]
                 f_last[k] = f
@@ -781,19 +852,20 @@ def _read_outputs(modes, reads, exact_modes, record, hist, istep, t1, h, nsub, n
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline=STEP_INLINE)
-def _end_of_step(comp_nw, alist, n_act, onI, wheels, force):
-    """Exact modal step: the shapes and slopes at this step's end are the next step's start values."""
+def _end_of_step(alist, n_act, wl, wheels, force):
+    """Exact modal step: the shapes and slopes at this step's end are the next step's start values
+    (of the wheels on the bridge, ``wl[c, 0]``)."""
     Aw = wheels[0]
     ph0, dph0, dph1, valid0 = force[1], force[2], force[3], force[4]
     nm = Aw.shape[2]
     for ia in range(n_act):
         c = alist[ia]
-        for j in range(comp_nw[c]):
-            if onI[c, j]:
-                valid0[c, j] = True
-                for i in range(nm):
-                    ph0[c, j, i] = Aw[c, j, i]
-                    dph0[c, j, i] = dph1[c, j, i]
+        for e in range(1, wl[c, 0, 0] + 1):
+            j = wl[c, 0, e]
+            valid0[c, j] = True
+            for i in range(nm):
+                ph0[c, j, i] = Aw[c, j, i]
+                dph0[c, j, i] = dph1[c, j, i]
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline=STEP_INLINE)
@@ -871,10 +943,11 @@ def passage(grid, speed, length, modes, reads, shape, train, veh, flags, track, 
     kin_exact, exact_modes, has_track, keep_all, record = flags
     t_out, w_out, a_out, f_out = hist
     bridge, affine, system, tables, comps, vehicle, wheels, kin, force, scratch = work
-    alist, onI = comps[0], comps[3]
+    alist = comps[0]
     nm = omega.size
     n_axles = d.size
     _windows(d, comp_nw, veh[2], speed, length, comps[1], comps[2])
+    _vehicle_nonzeros(veh, comps[12], comps[13])
     # the twist involves only the torsion modes: the columns of twist_mat that are not zero
     n_tc = _twist_columns(reads[1], tables[5])
     om_max = 0.0
@@ -921,8 +994,8 @@ def passage(grid, speed, length, modes, reads, shape, train, veh, flags, track, 
             else:
                 t1 = t0 + sub * h
             _free_step(modes, exact_modes, h, tables[0], bridge, affine, system)
-            _wheel_forcing(comp_nw, veh[2], d, speed, length, shape, kin_exact, exact_modes, t_start, t1, h, h_last,
-                           alist, n_act, onI, wheels, force, scratch)
+            _wheel_forcing(veh[2], d, speed, length, shape, kin_exact, exact_modes, t_start, t1, h, h_last,
+                           alist, n_act, comps, wheels, force, scratch)
             if exact_modes:
                 _add_correction(modes, tables[1], nsub, force[0], affine)
             _assemble(veh, loads, speed, h, istep, kin_exact, has_track, track, alist, n_act, comps, vehicle, wheels,
@@ -934,7 +1007,7 @@ def passage(grid, speed, length, modes, reads, shape, train, veh, flags, track, 
                           affine[6], system[1], force[0], summary)
             if exact_modes:
                 h_last = h
-                _end_of_step(comp_nw, alist, n_act, onI, wheels, force)
+                _end_of_step(alist, n_act, comps[14], wheels, force)
             if keep_states:
                 _store_state(states, istep, bridge, vehicle)
     summary[5] = istep

@@ -438,8 +438,8 @@ def _has_carbodies(vehicle) -> bool:
 
 def _workspace(K, omega, steps, pack, loads):
     """The passage kernel's work arrays for this vehicle (component counts and sizes from ``pack``)."""
-    comp_nt, Mtt, Mww = pack[0], pack[3], pack[8]
-    return K.workspace(omega, steps, comp_nt.size, Mtt.shape[1], Mww.shape[1], loads)
+    comp_nt, Mtt, Mww, cg = pack[0], pack[3], pack[8], pack[17]
+    return K.workspace(omega, steps, comp_nt.size, Mtt.shape[1], Mww.shape[1], loads, cg.shape[1])
 
 
 def _row(vehicle, speed, summ, positions, n_twist):
