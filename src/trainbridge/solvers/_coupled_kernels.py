@@ -126,11 +126,22 @@ def grid_times(starts, steps, counts):
 
 
 @njit(cache=True, _nrt=False)
-def _cholesky(a, n, out, c):
-    """Lower Cholesky factor of the leading n x n block of the SPD matrix ``a`` into ``out[c]``."""
+def _cholesky(a, n, out, c, pat):
+    """Lower Cholesky factor ``L`` of the leading n x n block of the SPD matrix ``a`` into ``out[c]``
+    and its pattern for :func:`_chol_solve`: row ``i``'s columns ``k < i`` with ``L[i, k] != 0``
+    into ``pat[c, 0, i, 1:]``, the rows ``k > i`` with ``L[k, i] != 0`` into ``pat[c, 1, i, 1:]``
+    (ascending), their numbers into ``pat[c, :, i, 0]``. The products run over row ``j``'s
+    nonzeros only (a skipped term is an exact zero: the dense factor to the last bit)."""
     for j in range(n):
-        s = a[j, j]
+        m = 0
         for k in range(j):
+            if out[c, j, k] != 0.0:
+                m += 1
+                pat[c, 0, j, m] = k
+        pat[c, 0, j, 0] = m
+        s = a[j, j]
+        for e in range(1, m + 1):
+            k = pat[c, 0, j, e]
             s -= out[c, j, k] * out[c, j, k]
         if s <= 0.0:
             s = 1e-300  # not SPD: cannot happen for M + h/2 C + h^2/4 K with M > 0
@@ -138,28 +149,16 @@ def _cholesky(a, n, out, c):
         out[c, j, j] = d
         for i in range(j + 1, n):
             s = a[i, j]
-            for k in range(j):
+            for e in range(1, m + 1):
+                k = pat[c, 0, j, e]
                 s -= out[c, i, k] * out[c, j, k]
             out[c, i, j] = s / d
         for i in range(j):
             out[c, i, j] = 0.0
-
-
-@njit(cache=True, _nrt=False)
-def _nonzeros(a, c, n, pat):
-    """The pattern of the Cholesky factor ``L = a[c]`` (n x n) for :func:`_chol_solve`: row ``i``'s
-    columns ``k < i`` with ``L[i, k] != 0`` into ``pat[c, 0, i, 1:]`` and the rows ``k > i`` with
-    ``L[k, i] != 0`` into ``pat[c, 1, i, 1:]`` (ascending), their numbers into ``pat[c, :, i, 0]``."""
     for i in range(n):
         m = 0
-        for k in range(i):
-            if a[c, i, k] != 0.0:
-                m += 1
-                pat[c, 0, i, m] = k
-        pat[c, 0, i, 0] = m
-        m = 0
         for k in range(i + 1, n):
-            if a[c, k, i] != 0.0:
+            if out[c, k, i] != 0.0:
                 m += 1
                 pat[c, 1, i, m] = k
         pat[c, 1, i, 0] = m
@@ -168,7 +167,7 @@ def _nonzeros(a, c, n, pat):
 @njit(cache=True, _nrt=False, inline="always")
 def _chol_solve(lo, pat, c, n, x):
     """Solve ``(L L^T) x = b`` in place (``x`` holds b on entry), ``L = lo[c]`` (n x n), over the
-    nonzeros of ``L`` only (``pat`` from :func:`_nonzeros`; in the same order as the dense solve:
+    nonzeros of ``L`` only (``pat`` from :func:`_cholesky`; in the same order as the dense solve:
     a skipped term is an exact zero, so the result is the dense solve's to the last bit)."""
     for i in range(n):
         s = x[i]
@@ -393,8 +392,7 @@ def _vehicle_matrices(veh, d, speed, length, t0, h, count, has_track, keep_all, 
             for j in range(nt):
                 Stmp[i, j] = Mtt[c, i, j] + g * Ctt[c, i, j] + b * Ktt[c, i, j]
         if nt > 0:
-            _cholesky(Stmp, nt, Lf, c)
-            _nonzeros(Lf, c, nt, lpat)
+            _cholesky(Stmp, nt, Lf, c, lpat)
         for i in range(nt):
             for j in range(nw):
                 W[c, i, j] = g * Ctw[c, i, j] + b * Ktw[c, i, j]
