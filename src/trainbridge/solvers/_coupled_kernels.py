@@ -7,7 +7,10 @@ the vehicle is split into independent components (power cars, articulated
 ensembles, SIM axles...), each with constant matrices, so the Newmark
 matrix ``S_tt = M_tt + h/2 C_tt + h^2/4 K_tt`` of every component is
 inverted once per step size and the coupling goes only through the wheels
-that are on the bridge (Schur complement on the M bridge modes).
+that are on the bridge (Schur complement on the M bridge modes). The vehicle's products of a step
+run over the nonzeros of its matrices (packed ``C_tt``/``K_tt``, ``C_tw``/``K_tw``, the car-body
+rows) and of the Cholesky factors, and over per-interval lists of the wheels on the bridge; a
+skipped term is an exact zero and the order of the others is kept, so the results are unchanged.
 
 Any structure of the structure protocol: mode shapes from :mod:`trainbridge.solvers.shapes`
 (sine recurrence or Hermite table, evaluated by :func:`trainbridge.solvers._shape_kernels.evaluate`),
