@@ -130,18 +130,11 @@ def grid_times(starts, steps, counts):
 
 @njit(cache=True, _nrt=False)
 def _cholesky(a, n, out, c, pat):
-    """Lower Cholesky factor ``L`` of the leading n x n block of the SPD matrix ``a`` into ``out[c]``
-    and its pattern for :func:`_chol_solve`: row ``i``'s columns ``k < i`` with ``L[i, k] != 0``
-    into ``pat[c, 0, i, 1:]``, the rows ``k > i`` with ``L[k, i] != 0`` into ``pat[c, 1, i, 1:]``
-    (ascending), their numbers into ``pat[c, :, i, 0]``. The products run over row ``j``'s
-    nonzeros only (a skipped term is an exact zero: the dense factor to the last bit)."""
+    """Lower Cholesky factor ``L`` of the leading n x n block of the SPD matrix ``a`` into ``out[c]``;
+    the products run over row ``j``'s structural nonzeros ``pat[c, 0, j]`` (``coupled._pack``: the
+    other entries of ``L`` are exact zeros, so the factor is the dense loop's)."""
     for j in range(n):
-        m = 0
-        for k in range(j):
-            if out[c, j, k] != 0.0:
-                m += 1
-                pat[c, 0, j, m] = k
-        pat[c, 0, j, 0] = m
+        m = pat[c, 0, j, 0]
         s = a[j, j]
         for e in range(1, m + 1):
             k = pat[c, 0, j, e]
@@ -158,19 +151,12 @@ def _cholesky(a, n, out, c, pat):
             out[c, i, j] = s / d
         for i in range(j):
             out[c, i, j] = 0.0
-    for i in range(n):
-        m = 0
-        for k in range(i + 1, n):
-            if out[c, k, i] != 0.0:
-                m += 1
-                pat[c, 1, i, m] = k
-        pat[c, 1, i, 0] = m
 
 
 @njit(cache=True, _nrt=False, inline="always")
 def _chol_solve(lo, pat, c, n, x):
     """Solve ``(L L^T) x = b`` in place (``x`` holds b on entry), ``L = lo[c]`` (n x n), over the
-    nonzeros of ``L`` only (``pat`` from :func:`_cholesky`; in the same order as the dense solve:
+    structural nonzeros of ``L`` only (``pat``, ``coupled._pack``; in the same order as the dense solve:
     a skipped term is an exact zero, so the result is the dense solve's to the last bit)."""
     for i in range(n):
         s = x[i]
@@ -236,7 +222,7 @@ def parabola_extremum(a, b, y0, y1, y2, sgn):
     return y1 + beta * t + c2 * t * t
 
 
-def workspace(omega, steps, nc, ntm, nwm, loads, nbm=1):
+def workspace(omega, steps, nc, ntm, nwm, loads):
     """The work arrays of one passage, grouped as :func:`passage` takes them (allocated here, in
     Python, so that no kernel allocates)."""
     nm = omega.size
@@ -252,9 +238,7 @@ def workspace(omega, steps, nc, ntm, nwm, loads, nbm=1):
               z((n_read, nm, 4)))
     comps = (z(nc, dtype=np.int64), z(nc), z(nc), z((nc, nwm), dtype=np.bool_), z((nc, ntm, ntm)),
              z((nc, ntm, nwm)), z((nc, nwm, ntm)), z((nc, nwm, nwm)), z((nc, nwm, nwm)), z((ntm, ntm)), z(ntm),
-             z((nc, 2, ntm, ntm + 1), dtype=np.int64), z((nc, nbm, ntm + 1), dtype=np.int64),
-             z((nc, nwm, ntm + 1), dtype=np.int64), z((nc, 2, nwm + 1), dtype=np.int64))
-    # ..., nonzeros of L, of the car bodies, of C_tw/K_tw; the wheels on the bridge and those with kinematics
+             z((nc, 2, nwm + 1), dtype=np.int64))  # ..., the wheels on the bridge and those with kinematics
     vehicle = tuple(z((nc, ntm)) for _ in range(6))  # z_t, z_t', z_t'', predictors, rhs
     wheels = tuple(z((nc, nwm, nm)) for _ in range(6))  # A, B, D and the sensitivities Z0, Z1, Z2
     kin = (z((nc, nwm)), z((nc, nwm)), z((nc, nwm)), z(nwm), z(nwm), z(nwm), z(nwm))
@@ -276,30 +260,6 @@ def _windows(d, comp_nw, comp_w, speed, length, t_in, t_out):
             dmax = max(dmax, d[k])
         t_in[c] = dmin / speed
         t_out[c] = (dmax + length) / speed
-
-
-@njit(cache=True, nogil=True, _nrt=False)
-def _vehicle_nonzeros(veh, cgp, twp):
-    """The nonzeros of the constant vehicle matrices that every step multiplies: per component and
-    car body ``b`` the DOFs ``i`` with ``cg[c, b, i] != 0`` into ``cgp[c, b, 1:]``, per wheel ``j``
-    the DOFs with ``C_tw[c, i, j]`` or ``K_tw[c, i, j] != 0`` into ``twp[c, j, 1:]`` (ascending;
-    their numbers at index 0). The products skip the other terms: exact zeros."""
-    comp_nt, comp_nw, Ctw, Ktw, cg_n, cg = veh[0], veh[1], veh[6], veh[7], veh[16], veh[17]
-    for c in range(comp_nt.size):
-        for b in range(cg_n[c]):
-            m = 0
-            for i in range(comp_nt[c]):
-                if cg[c, b, i] != 0.0:
-                    m += 1
-                    cgp[c, b, m] = i
-            cgp[c, b, 0] = m
-        for j in range(comp_nw[c]):
-            m = 0
-            for i in range(comp_nt[c]):
-                if Ctw[c, i, j] != 0.0 or Ktw[c, i, j] != 0.0:
-                    m += 1
-                    twp[c, j, m] = i
-            twp[c, j, 0] = m
 
 
 @njit(cache=True, nogil=True, _nrt=False)
@@ -355,8 +315,8 @@ def _vehicle_matrices(veh, d, speed, length, t0, h, count, has_track, keep_all, 
     ``R = W^T S^-1``, ``CQ = C_ww - R C_tw``, ``KQ = K_ww - R K_tw`` (``W = h/2 C_tw + h^2/4 K_tw``)."""
     comp_nt, comp_nw, comp_w, Mtt, Ctt, Ktt, Ctw, Ktw = veh[0], veh[1], veh[2], veh[3], veh[4], veh[5], veh[6], veh[7]
     Cww, Kww = veh[9], veh[10]
-    alist, t_in, t_out, onI, Lf, W, R, CQ, KQ, Stmp, y, lpat = comps[:12]
-    wl = comps[14]
+    alist, t_in, t_out, onI, Lf, W, R, CQ, KQ, Stmp, y, wl = comps
+    lpat = veh[18]
     b = 0.25 * h * h
     g = 0.5 * h
     n_act = 0
@@ -461,7 +421,7 @@ def _wheel_forcing(comp_w, d, speed, length, shape, kin_exact, exact_modes, t_st
     sine_span, knots, tphi, tdphi, tddphi = shape
     Aw, Bw, Dw = wheels[0], wheels[1], wheels[2]
     cpoly, ph0, dph0, dph1, valid0 = force[0], force[1], force[2], force[3], force[4]
-    wl = comps[14]
+    wl = comps[11]
     f_last, f_prev = force[5], force[6]
     phi, dphi, ddphi, phs, dphs = scratch
     nm = phi.size
@@ -540,7 +500,8 @@ def _assemble(veh, loads, speed, h, istep, kin_exact, has_track, track, alist, n
     Ctw, Ktw, Mww, Cww, Kww = veh[6], veh[7], veh[8], veh[9], veh[10]
     nz_n, nz_i, nz_l, nz_c, nz_k = veh[11], veh[12], veh[13], veh[14], veh[15]
     r0, r1, r2 = track
-    onI, R, CQ, KQ, twp, wl = comps[3], comps[6], comps[7], comps[8], comps[13], comps[14]
+    onI, R, CQ, KQ, wl = comps[3], comps[6], comps[7], comps[8], comps[11]
+    twp = veh[20]
     ut, vt, at, utp, vtp, rhst = vehicle
     Aw, Bw, Dw, Z0, Z1, Z2 = wheels
     U0, V0, A0, s0, s1, s2 = affine[0], affine[1], affine[2], affine[3], affine[4], affine[5]
@@ -663,7 +624,8 @@ def _vehicle_update(veh, loads, speed, h, h_last, istep, kin_exact, exact_modes,
     Ctw, Ktw, Mww, Cww, Kww = veh[6], veh[7], veh[8], veh[9], veh[10]
     cg_n, cg = veh[16], veh[17]
     r0, r1, r2 = track
-    onI, Lf, y, lpat, cgp, twp, wl = comps[3], comps[4], comps[10], comps[11], comps[12], comps[13], comps[14]
+    onI, Lf, y, wl = comps[3], comps[4], comps[10], comps[11]
+    lpat, cgp, twp = veh[18], veh[19], veh[20]
     ut, vt, at, utp, vtp, rhst = vehicle
     Aw, Bw, Dw, Z0, Z1 = wheels[0], wheels[1], wheels[2], wheels[3], wheels[4]
     uq, vq, aq = bridge[0], bridge[1], bridge[2]
@@ -948,7 +910,6 @@ def passage(grid, speed, length, modes, reads, shape, train, veh, flags, track, 
     nm = omega.size
     n_axles = d.size
     _windows(d, comp_nw, veh[2], speed, length, comps[1], comps[2])
-    _vehicle_nonzeros(veh, comps[12], comps[13])
     # the twist involves only the torsion modes: the columns of twist_mat that are not zero
     n_tc = _twist_columns(reads[1], tables[5])
     om_max = 0.0
@@ -1008,7 +969,7 @@ def passage(grid, speed, length, modes, reads, shape, train, veh, flags, track, 
                           affine[6], system[1], force[0], summary)
             if exact_modes:
                 h_last = h
-                _end_of_step(alist, n_act, comps[14], wheels, force)
+                _end_of_step(alist, n_act, comps[11], wheels, force)
             if keep_states:
                 _store_state(states, istep, bridge, vehicle)
     summary[5] = istep

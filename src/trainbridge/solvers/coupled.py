@@ -202,9 +202,47 @@ def _pack(vehicle):
         for b, row in enumerate(rows):
             cg[c, b, : row.size] = row
     pack = (comp_nt, comp_nw, comp_w, arrs["Mtt"], arrs["Ctt"], arrs["Ktt"], arrs["Ctw"],
-            arrs["Ktw"], arrs["Mww"], arrs["Cww"], arrs["Kww"], nz_n, nz_i, nz_l, nz_c, nz_k, cg_n, cg)
+            arrs["Ktw"], arrs["Mww"], arrs["Cww"], arrs["Kww"], nz_n, nz_i, nz_l, nz_c, nz_k, cg_n, cg,
+            *_patterns(arrs, cg, comp_nt, comp_nw))
     object.__setattr__(vehicle, "_coupled_pack", pack)
     return pack
+
+
+def _index_lists(mask, out):
+    """Row ``r`` of the boolean ``mask`` (..., n) as an index list: ``out[r, 0]`` the count, then
+    the indices where ``mask`` is True, ascending."""
+    for r in np.ndindex(mask.shape[:-1]):
+        idx = np.flatnonzero(mask[r])
+        out[r][0] = idx.size
+        out[r][1: idx.size + 1] = idx
+
+
+def _patterns(arrs, cg, comp_nt, comp_nw):
+    """The nonzero patterns of the kernel's sparse products (``_coupled_kernels``), index lists
+    (count first): the structural pattern of each component's Cholesky factor ``L`` of
+    ``M_tt + h/2 C_tt + h^2/4 K_tt`` (any h), ``lpat[c, 0, i]`` the columns ``k < i`` of row ``i``,
+    ``lpat[c, 1, i]`` the rows ``k > i`` of column ``i``; ``cgp[c, b]`` the DOFs of car body ``b``;
+    ``twp[c, j]`` the DOFs with ``C_tw`` or ``K_tw`` nonzero at wheel ``j``. Outside them the
+    products' terms are exact zeros (symbolic factorisation: the fill of the elimination)."""
+    nc, ntm = arrs["Mtt"].shape[:2]
+    nwm = arrs["Ctw"].shape[2]
+    lpat = np.zeros((nc, 2, ntm, ntm + 1), dtype=np.int64)
+    cgp = np.zeros((nc, cg.shape[1], ntm + 1), dtype=np.int64)
+    twp = np.zeros((nc, nwm, ntm + 1), dtype=np.int64)
+    for c in range(nc):
+        nt, nw = int(comp_nt[c]), int(comp_nw[c])
+        P = (arrs["Mtt"][c, :nt, :nt] != 0) | (arrs["Ctt"][c, :nt, :nt] != 0) | (arrs["Ktt"][c, :nt, :nt] != 0)
+        P = np.tril(P | P.T)
+        for k in range(nt):  # eliminating k fills every pair of the rows below it in column k
+            rows = k + 1 + np.flatnonzero(P[k + 1:, k])
+            P[np.ix_(rows, rows)] = True
+        P = np.tril(P, -1)
+        _index_lists(P, lpat[c, 0, :nt])
+        _index_lists(P.T, lpat[c, 1, :nt])
+        _index_lists(cg[c, :, :nt] != 0, cgp[c])
+        tw = (arrs["Ctw"][c, :nt, :nw] != 0) | (arrs["Ktw"][c, :nt, :nw] != 0)
+        _index_lists(tw.T, twp[c, :nw])
+    return lpat, cgp, twp
 
 
 def vehicle_max_frequency(vehicle) -> float:
@@ -438,8 +476,8 @@ def _has_carbodies(vehicle) -> bool:
 
 def _workspace(K, omega, steps, pack, loads):
     """The passage kernel's work arrays for this vehicle (component counts and sizes from ``pack``)."""
-    comp_nt, Mtt, Mww, cg = pack[0], pack[3], pack[8], pack[17]
-    return K.workspace(omega, steps, comp_nt.size, Mtt.shape[1], Mww.shape[1], loads, cg.shape[1])
+    comp_nt, Mtt, Mww = pack[0], pack[3], pack[8]
+    return K.workspace(omega, steps, comp_nt.size, Mtt.shape[1], Mww.shape[1], loads)
 
 
 def _row(vehicle, speed, summ, positions, n_twist):
