@@ -124,14 +124,14 @@ WORKLOADS = [
     "dimensionless",
 ]
 
-# two groups of about equal compile time, one process each at wheel build (CPU seconds of each
-# workload in these groups, 2026-12-24: the envelope 39 (sine travelling loads and their load
-# effects), unilateral contact 22; the DIM 33 (coupled DIM/SIM, which the SIM workloads then
-# load), three_span 28 (any-shape travelling loads; its load effects are the kernels the envelope
-# wrote 20 s before). A kernel module is compiled in one group only.
+# two groups of about equal compile time, one process each at wheel build (seconds of each
+# workload with both cores compiling, 2026-12-24, quiet machine: the envelope 51 (sine travelling
+# loads and their load effects), three_span 23 (any-shape travelling loads, the envelope's load
+# effects); the DIM 51 (coupled DIM/SIM, which the SIM workloads then load), unilateral contact
+# 16, the dimensionless SIM 1). A kernel module is compiled in one group only.
 GROUPS = (
-    ["envelope", "dim_unilateral", "check"],
-    ["dim_eurostar", "sim", "sim_3modes", "dimensionless", "three_span"],
+    ["envelope", "check", "three_span"],
+    ["dim_eurostar", "sim", "sim_3modes", "dim_unilateral", "dimensionless"],
 )
 
 
