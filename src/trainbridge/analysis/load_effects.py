@@ -90,7 +90,17 @@ def sweep_effects(bridge, train, speeds, model, options, points_m, plan=None) ->
     :meth:`~trainbridge.solvers.forces.ExtremaPlan.sweep`)."""
     if plan is not None and isinstance(train, AxleTrain):
         return plan.sweep(train, speeds)
-    return [speed_effects(bridge, train, float(s), model, options, points_m) for s in speeds]
+    import numba
+
+    from ..solvers._compile import in_threads
+
+    out = [None] * len(speeds)
+
+    def one(j):  # a passage with its histories (its kernel releases the GIL), then its effects
+        out[j] = speed_effects(bridge, train, float(speeds[j]), model, options, points_m)
+
+    in_threads(one, len(speeds), int(min(numba.get_num_threads(), len(speeds))))
+    return out
 
 
 def extrema_plan(bridge, model, points_m):

@@ -135,11 +135,11 @@ def first_order_hold(omegas, zetas, time, forcing) -> np.ndarray:
     each step of ``time`` (uniform: ``scipy.signal`` filter; else the matrix exponential
     of each step, all at once).
     """
-    from scipy import signal
-
     t = np.asarray(time, float)
     dt = np.diff(t)
     if np.allclose(dt, dt[0], rtol=1e-9, atol=0.0):
+        from scipy import signal  # (an import of a second or so: only where it is used)
+
         q = np.zeros_like(forcing)
         for i, (w, z) in enumerate(zip(np.asarray(omegas, float), np.asarray(zetas, float))):
             A = np.array([[0.0, 1.0], [-w * w, -2.0 * z * w]])
