@@ -105,7 +105,7 @@ def _remove_stale(now: float) -> None:
 def start(root: Path) -> None:
     """Begin compiling the kernels of the sources under ``root`` in the background (once per
     content: a second call finds the staging folder and returns)."""
-    if not wanted():
+    if not wanted() or os.name != "posix":  # (a detached session and its pid check are POSIX)
         return
     try:
         _remove_stale(time.time())
@@ -139,7 +139,10 @@ def _running(stage: Path) -> bool:
     try:
         pid = int((stage / "pid").read_text())
     except FileNotFoundError:
-        return time.time() - stage.stat().st_mtime < 60.0
+        try:  # being started (the pid comes right after the copy), or gone
+            return time.time() - stage.stat().st_mtime < 60.0
+        except OSError:
+            return False
     except (OSError, ValueError):
         return False
     try:
@@ -175,8 +178,8 @@ def collect(root: Path, build_lib: Path) -> None:
     if stage.is_dir():
         done = stage / "done"
         while not done.exists() and time.perf_counter() - t0 < WAIT_SECONDS:
-            if not _running(stage) and not done.exists():
-                break  # it stopped without finishing: compile here
+            if not stage.is_dir() or (not _running(stage) and not done.exists()):
+                break  # collected by another build, or stopped without finishing: compile here
             time.sleep(0.2)
         try:
             result = json.loads(done.read_text())
