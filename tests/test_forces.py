@@ -380,3 +380,34 @@ values = [250.0]
                            "polar_mass_moment = 2e5\ntorsion_modes = 1")
     twisted = tb.run_case(tomllib.loads(torsion)).rows[0]
     assert not any(k in twisted for k in keys) and "max_displacement" in twisted
+
+
+@pytest.mark.parametrize("model, options", [
+    ("dim", {}), ("sim", {}), ("sim", {"kinematics": "exact", "positions": (0.25, 0.5)}),
+    ("dim", {"contact": "unilateral"}),
+])
+def test_interaction_sweep_with_load_effects_takes_rows_and_effects_from_one_passage(model, options):
+    """In permanent contact a sweep with load effects builds each row from the speed's passage
+    (its row is the sweep's to the last bit): the rows equal the model's sweep rows with the
+    effects of separate passages added; other contact laws take that second path itself."""
+    from trainbridge.analysis.load_effects import add_to_rows, rows_from_passages
+    from trainbridge.models import get_model
+    from trainbridge.options import AnalysisOptions
+    from trainbridge.trains.resolve import resolve_train
+
+    m = get_model(model)
+    bridge = Bridge(span=25.0, mass_per_length=22000.0, frequency=6.0, damping=0.01, modes=1)
+    train = resolve_train("eurostar", m.train_kind)
+    speeds = np.array([250.0, 330.0, 410.0]) / 3.6
+    opts = AnalysisOptions(forces=True, **options)
+    separate = add_to_rows(bridge, train, speeds, opts, m, m.load_sweep()(bridge, train, speeds, opts, None))
+    one = rows_from_passages(bridge, train, speeds, opts, m)
+    if opts.contact != "permanent":
+        assert one is None  # (the filtered minimum of a passage differs from the sweep's by 1e-14)
+        return
+    assert one == separate
+    assert all("max_bending_moment" in r and r["max_bending_moment"] > 0 for r in one)
+    import trainbridge as tb
+
+    rows = tb.sweep(bridge, "eurostar", speeds, model, opts, progress=False).rows
+    assert [r["max_bending_moment"] for r in rows] == [r["max_bending_moment"] for r in one]

@@ -89,6 +89,10 @@ class Model:
         for models whose response superposes (constant loads); ``None``: not offered.
     two_trains_cost : str or None
         ``"module:function"`` of its cost estimator ``fn(bridge, first, second, speeds, options)``.
+    rows_from_passages : tuple of str
+        Contact laws under which the row of a passage (``passage(...).row()``) is the sweep's row
+        to the last bit: a sweep with load effects then takes both from one passage per speed
+        instead of a sweep and a passage.
     """
 
     name: str
@@ -107,6 +111,7 @@ class Model:
     superposable: bool = False
     two_trains: str | None = None
     two_trains_cost: str | None = None
+    rows_from_passages: tuple = ()
 
     def __post_init__(self):
         if self.train_kind not in TRAIN_KINDS:
@@ -208,6 +213,7 @@ _REGISTRY = (
                 cost=f"{_COST}:coupled",
                 torsion=True,
                 reading_points=True,
+                rows_from_passages=("permanent",),  # (unilateral: the filtered minimum differs, 1e-14)
             ),
             Model(
                 name="dim",
@@ -223,6 +229,7 @@ _REGISTRY = (
                 cost=f"{_COST}:coupled",
                 torsion=True,
                 reading_points=True,
+                rows_from_passages=("permanent",),  # (unilateral: the filtered minimum differs, 1e-14)
             ),
             Model(
                 name="der",

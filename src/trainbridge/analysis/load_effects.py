@@ -85,6 +85,33 @@ def add_to_rows(bridge, train, speeds, options, model, rows) -> list[dict]:
     return [{**row, **eff.row_fields()} for row, eff in zip(rows, effects)]
 
 
+def rows_from_passages(bridge, train, speeds, options, model, progress=None) -> list[dict] | None:
+    """Rows (one per speed [m/s]) with their load effects from one passage per speed, its row and
+    its contact forces, on numba's threads, where the model's passages give its sweep's rows to
+    the last bit under this contact law (the registry's ``rows_from_passages``: the interaction
+    models in permanent contact); ``None`` where the sweep's own rows are needed (then
+    :func:`add_to_rows`)."""
+    if options.contact not in model.rows_from_passages or unavailable(bridge, model) is not None:
+        return None
+    pts = reading_points(bridge, options)
+    if extrema_plan(bridge, model, pts) is not None:  # constant loads: exact extrema, no history
+        return None
+    import numba
+
+    from ..solvers._compile import in_threads
+
+    simulate = model.load_passage("model")
+    opts = dataclasses.replace(options, forces=False)
+    rows = [None] * len(speeds)
+
+    def one(j):
+        result = simulate(bridge, train, float(speeds[j]), opts)
+        rows[j] = {**result.row(), **passage_effects(bridge, result, pts).row_fields()}
+
+    in_threads(one, len(speeds), int(min(numba.get_num_threads(), len(speeds))), progress)
+    return rows
+
+
 def sweep_effects(bridge, train, speeds, model, options, points_m, plan=None) -> list:
     """:func:`speed_effects` at every speed [m/s] (constant loads: one
     :meth:`~trainbridge.solvers.forces.ExtremaPlan.sweep`)."""

@@ -112,13 +112,19 @@ def sweep(
             cb = None
             if bar is not None:
                 cb = (lambda off: lambda done, tot: bar.set(off + done))(offset)
-            part = fn(bridge, tr, v, opts, cb)
-            if len(part) != v.size:
-                raise RuntimeError(f"model {m.name!r} returned {len(part)} rows for {v.size} speeds")
+            part = None
             if opts.forces:  # bending moments and shear forces from each speed's passage
-                from .load_effects import add_to_rows
+                from .load_effects import rows_from_passages
 
-                part = add_to_rows(bridge, tr, v, opts, m, part)
+                part = rows_from_passages(bridge, tr, v, opts, m, cb)
+            if part is None:
+                part = fn(bridge, tr, v, opts, cb)
+                if len(part) != v.size:
+                    raise RuntimeError(f"model {m.name!r} returned {len(part)} rows for {v.size} speeds")
+                if opts.forces:
+                    from .load_effects import add_to_rows
+
+                    part = add_to_rows(bridge, tr, v, opts, m, part)
             rows += [as_row(r, s) for r, s in zip(part, v)]
             if bar is not None:
                 bar.set(offset + v.size)
