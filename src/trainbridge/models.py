@@ -92,7 +92,8 @@ class Model:
     rows_from_passages : tuple of str
         Contact laws under which the row of a passage (``passage(...).row()``) is the sweep's row
         to the last bit: a sweep with load effects then takes both from one passage per speed
-        instead of a sweep and a passage.
+        instead of a sweep and a passage (models of moving masses; constant loads have their
+        exact extrema without a history).
     """
 
     name: str

@@ -110,16 +110,14 @@ class PassageResult:
         """Smallest ``F_k/P_k`` over all axles while on the bridge."""
         if self.contact_forces is None:
             return 1.0
-        lo = self._axle_extremes[0].min()
-        return float(lo) if np.isfinite(lo) else float("nan")
+        return _finite(self._axle_extremes[0].min())
 
     @property
     def max_contact_force_ratio(self) -> float:
         """Largest ``F_k/P_k`` over all axles while on the bridge."""
         if self.contact_forces is None:
             return 1.0
-        hi = self._axle_extremes[1].max()
-        return float(hi) if np.isfinite(hi) else float("nan")
+        return _finite(self._axle_extremes[1].max())
 
     @property
     def min_contact_force_axle(self) -> int:
@@ -132,8 +130,7 @@ class PassageResult:
         """Minimum ``F/P`` of axle number ``axle`` (from 1) while on the bridge."""
         if self.contact_forces is None:
             return 1.0
-        lo = self._axle_extremes[0][axle - 1]
-        return float(lo) if np.isfinite(lo) else float("nan")
+        return _finite(self._axle_extremes[0][axle - 1])
 
     # -- bridge response -----------------------------------------------------
     @property
@@ -222,3 +219,8 @@ class PassageResult:
             f"x = {self.position_m:g} m; {self.time.size} steps, max |w| {self.max_displacement:.4g} m, "
             f"max |a| {self.max_acceleration:.4g} m/s2, min F/P {self.min_contact_force_ratio:.4g})"
         )
+
+
+def _finite(x) -> float:
+    """``x`` as a float, NaN for the infinities that stand for "never on the bridge"."""
+    return float(x) if np.isfinite(x) else float("nan")

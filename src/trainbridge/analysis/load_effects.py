@@ -93,13 +93,9 @@ def rows_from_passages(bridge, train, speeds, options, model, progress=None) -> 
     :func:`add_to_rows`)."""
     if options.contact not in model.rows_from_passages or unavailable(bridge, model) is not None:
         return None
-    pts = reading_points(bridge, options)
-    if extrema_plan(bridge, model, pts) is not None:  # constant loads: exact extrema, no history
-        return None
-    import numba
-
     from ..solvers._compile import in_threads
 
+    pts = reading_points(bridge, options)
     simulate = model.load_passage("model")
     opts = dataclasses.replace(options, forces=False)
     rows = [None] * len(speeds)
@@ -108,7 +104,7 @@ def rows_from_passages(bridge, train, speeds, options, model, progress=None) -> 
         result = simulate(bridge, train, float(speeds[j]), opts)
         rows[j] = {**result.row(), **passage_effects(bridge, result, pts).row_fields()}
 
-    in_threads(one, len(speeds), int(min(numba.get_num_threads(), len(speeds))), progress)
+    in_threads(one, len(speeds), progress=progress)
     return rows
 
 
@@ -117,8 +113,6 @@ def sweep_effects(bridge, train, speeds, model, options, points_m, plan=None) ->
     :meth:`~trainbridge.solvers.forces.ExtremaPlan.sweep`)."""
     if plan is not None and isinstance(train, AxleTrain):
         return plan.sweep(train, speeds)
-    import numba
-
     from ..solvers._compile import in_threads
 
     out = [None] * len(speeds)
@@ -126,7 +120,7 @@ def sweep_effects(bridge, train, speeds, model, options, points_m, plan=None) ->
     def one(j):  # a passage with its histories (its kernel releases the GIL), then its effects
         out[j] = speed_effects(bridge, train, float(speeds[j]), model, options, points_m)
 
-    in_threads(one, len(speeds), int(min(numba.get_num_threads(), len(speeds))))
+    in_threads(one, len(speeds))
     return out
 
 

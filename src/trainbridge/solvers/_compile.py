@@ -133,14 +133,17 @@ def cold_compile_estimate(py_func=None) -> float:
     return _COLD_SECONDS.get(module.rsplit(".", 1)[-1], 30.0)
 
 
-def in_threads(one, total: int, workers: int, progress=None) -> None:
-    """``one(i)`` for every ``i < total`` on ``workers`` threads, the calling one included.
+def in_threads(one, total: int, workers: int | None = None, progress=None) -> None:
+    """``one(i)`` for every ``i < total`` on ``workers`` threads (default numba's number of
+    threads), the calling one included, never more threads than indices.
 
     ``one`` calls a kernel compiled with ``nogil=True``, so the threads compute at the same
     time. Each thread takes the next index as it finishes one (passages differ in cost); the
     first exception raised by ``one`` is raised here once every thread has stopped.
     ``progress(done, total)``, if given, is called after each ``one`` (one call at a time, from
     the thread that finished it)."""
+    if workers is None:
+        workers = numba.get_num_threads()
     lock = threading.Lock()
     done = [0]
 

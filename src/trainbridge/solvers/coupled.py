@@ -550,17 +550,9 @@ def _sweep_rows(bridge, vehicle, speeds, options=None, progress=None, exact=None
                   pack, (kin_exact, exact, False, keep_all, False), (dummy2, dummy2, dummy2),
                   (dummy1, dummy1, dummy1, dummy2), out[i], dummy2, _workspace(K, omega, steps, pack, P))
 
-    _in_threads(one, total, progress)
-    return [_row(vehicle, v, out[i], positions, n_tw) for i, v in enumerate(speeds)]
-
-
-def _in_threads(one, total, progress=None) -> None:
-    """``one(i)`` for every ``i < total`` on numba's number of threads (the passage kernel
-    releases the GIL; :func:`~trainbridge.solvers._compile.in_threads`); ``progress(done,
-    total)`` as passages finish. Threads instead of a parallel (``prange``) twin of the passage
-    kernel: that twin compiled the whole passage a second time (docs/benchmarks.md, "First run")."""
-    import numba
-
+    # the passage kernel releases the GIL: one passage per speed on numba's threads, not a
+    # parallel (prange) twin of it, which compiled the whole passage a second time
     from ._compile import in_threads
 
-    in_threads(one, total, int(min(numba.get_num_threads(), total)), progress)
+    in_threads(one, total, progress=progress)
+    return [_row(vehicle, v, out[i], positions, n_tw) for i, v in enumerate(speeds)]

@@ -435,8 +435,6 @@ class ExtremaPlan:
     def sweep(self, train, speeds, samples_per_period: int = SAMPLES_PER_PERIOD,
               coarse: float = COARSE_SAMPLES) -> list[LoadEffects]:
         """:func:`passage_extrema` of ``train`` at every speed [m/s], the speeds on numba's threads."""
-        import numba
-
         from . import _force_kernels as k
         from ._compile import in_threads
         from .moving_loads import _particular, analysis_duration
@@ -477,7 +475,7 @@ class ExtremaPlan:
                 k.passage_extrema(1, t, event, V, d, P, L, w, z, zero, cm, zero, zero, self.table, self.R,
                                   self.xb, ell, self.coef, wmax, absolute, spp, res[j])
         # the kernel releases the GIL: the speeds on numba's threads, each writing its own row
-        in_threads(one, v.size, int(min(numba.get_num_threads(), v.size)))
+        in_threads(one, v.size)
         return [self._effects(r) for r in res]
 
     def _effects(self, res) -> LoadEffects:
