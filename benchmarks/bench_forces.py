@@ -13,6 +13,9 @@ time per passage of the load effects alone (moments and shears at midspan: exact
 revision ``REV`` (read with ``git show``; the sampled extrema before the exact ones) against the
 current one, alternated in this process, on every tenth speed: CPU time per passage of each and
 how far the old extrema fall below the exact ones.
+
+Then the Eurostar DIM (31 speeds) without load effects, with them by the sweep's rows plus a
+passage per speed, and with rows and load effects from one passage per speed (wall time).
 """
 
 from __future__ import annotations
@@ -57,8 +60,45 @@ def main() -> None:
     top = max(rows, key=lambda r: r["max_bending_moment"])
     print(f"  largest midspan moment {top['max_bending_moment'] / 1e6:.3f} MN m ({top['train']}, "
           f"{top['speed_kmh']:.0f} km/h); largest |V| {max(r['max_shear_force'] for r in rows) / 1e3:.1f} kN")
+    interaction(args.repeats)
     if args.old:
         old_against_new(bridge, speeds[::10], args.old)
+
+
+def interaction(repeats: int) -> None:
+    """Eurostar DIM, Fig. 1 deck (1 mode), 31 speeds 250-400 km/h, wall time (the passages run on
+    numba's threads): no load effects; load effects by the sweep's rows plus a passage per speed
+    (the path of unilateral contact); rows and load effects from one passage per speed (permanent
+    contact, what ``sweep`` does). Best of ``repeats``, alternated, in this process."""
+    from trainbridge.analysis.load_effects import add_to_rows, rows_from_passages
+    from trainbridge.models import get_model
+    from trainbridge.trains.resolve import resolve_train
+
+    m = get_model("dim")
+    bridge = tb.Bridge(span=25.0, mass_per_length=22000.0, frequency=6.0, damping=0.01, modes=1)
+    train = resolve_train("eurostar", m.train_kind)
+    v = np.arange(250.0, 400.0 + 1e-9, 5.0) / 3.6
+    off, on = AnalysisOptions(forces=False), AnalysisOptions(forces=True)
+    sweep = m.load_sweep()
+    paths = {
+        "no load effects": lambda: sweep(bridge, train, v, off, None),
+        "sweep + a passage per speed": lambda: add_to_rows(bridge, train, v, on, m, sweep(bridge, train, v, on, None)),
+        "one passage per speed": lambda: rows_from_passages(bridge, train, v, on, m),
+    }
+    paths["one passage per speed"]()  # warm-up
+    best = dict.fromkeys(paths, np.inf)
+    rows = {}
+    for _ in range(repeats):
+        for key, run in paths.items():
+            t0 = time.perf_counter()
+            rows[key] = run()
+            best[key] = min(best[key], time.perf_counter() - t0)
+    same = rows["sweep + a passage per speed"] == rows["one passage per speed"]
+    print(f"Eurostar DIM, 31 speeds, best of {repeats} (wall), load average {os.getloadavg()[0]:.2f}:")
+    for key, t in best.items():
+        print(f"  {key:30s} {t:.3f} s ({t / best['no load effects']:.2f}x no load effects)")
+    print(f"  one passage / sweep + passage {best['one passage per speed'] / best['sweep + a passage per speed']:.2f}x;"
+          f" rows identical: {same}")
 
 
 def old_against_new(bridge, speeds, rev) -> None:
