@@ -1,8 +1,8 @@
 """Build hook: compile the numba kernels into the wheel, so an installation starts warm.
 
 Everything else is in pyproject.toml. After the usual ``build_py`` copy of the
-package into the build folder, the kernels compiled by the commands of
-``build_support/kernel_workloads.py`` (two processes at once, begun early by the
+package into the build folder, the kernels of ``build_support/kernel_signatures.txt``
+(compiled by their argument types, two processes at once, begun early by the
 build backend ``build_support/backend.py`` while pip collects the dependencies,
 ``build_support/kernel_precompile.py``) are copied next to their modules
 (numba's ``__pycache__/*.nbi, *.nbc``), and the wheel carries these files. numba keys

@@ -5,10 +5,11 @@ then ``get_requires_for_build_wheel`` and ``prepare_metadata_for_build_wheel`` (
 seconds), then pip resolves and collects every run-time dependency (about 15 s of index
 queries, the cores nearly idle), and only then ``build_wheel``. :func:`start`, called by the
 early steps (``build_support/backend.py``), begins the compile right after the build
-requirements are in: a copy of ``src/trainbridge`` in a staging folder of the temporary
-directory, named after the content of the sources, the Python and the numba release, and the
-workloads of ``kernel_workloads.py`` run there in two detached processes (their own session,
-no pipe back to pip, so pip never waits for them). :func:`collect`, called by ``build_py``
+requirements are in: a copy of ``src/trainbridge`` in a staging folder of the source tree's
+``build`` folder (the user's own, never a shared temporary directory that another account could
+fill first), named after the content of the sources, the Python and the numba release, and the
+kernels of ``kernel_signatures.txt`` are compiled there in two detached processes (their own
+session, no pipe back to pip, so pip never waits for them). :func:`collect`, called by ``build_py``
 (``setup.py``), waits for them and copies numba's cache files (``__pycache__/*.nbi, *.nbc``)
 into the wheel's build folder; numba keys them on the module's content, not its path, so the
 copy loads them. Without a staged compile of the same sources (another build tool, a source
@@ -25,12 +26,12 @@ import os
 import shutil
 import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-WORKLOADS = HERE / "kernel_workloads.py"
+COMPILER = HERE / "kernel_signatures.py"
+SIGNATURES = HERE / "kernel_signatures.txt"
 STAGE_PREFIX = "trainbridge-kernels-"
 STALE_SECONDS = 86400.0
 """A staging folder left this long (a build that stopped after its metadata) is removed."""
@@ -41,7 +42,7 @@ WAIT_SECONDS = 3600.0
 def wanted() -> bool:
     """False where the kernels are not compiled ahead: ``TRAINBRIDGE_NO_PRECOMPILE`` set, or no
     workloads (a tree without build_support)."""
-    return not os.environ.get("TRAINBRIDGE_NO_PRECOMPILE") and WORKLOADS.exists()
+    return not os.environ.get("TRAINBRIDGE_NO_PRECOMPILE") and SIGNATURES.exists()
 
 
 def _sources(root: Path) -> list[Path]:
@@ -55,10 +56,11 @@ def stage_dir(root: Path) -> Path:
 
     h = hashlib.sha256()
     h.update(f"{sys.version}|{numba.__version__}|".encode())
-    for name, p in [(str(p.relative_to(root)), p) for p in _sources(root)] + [("workloads", WORKLOADS)]:
+    extra = [("compiler", COMPILER), ("signatures", SIGNATURES)]
+    for name, p in [(str(p.relative_to(root)), p) for p in _sources(root)] + extra:
         h.update(name.encode())
         h.update(p.read_bytes())
-    return Path(tempfile.gettempdir()) / f"{STAGE_PREFIX}{h.hexdigest()[:20]}"
+    return root / "build" / f"{STAGE_PREFIX}{h.hexdigest()[:20]}"
 
 
 def _child_env(lib: Path) -> dict:
@@ -68,17 +70,17 @@ def _child_env(lib: Path) -> dict:
 
 
 def compile_in(lib: Path) -> tuple[list[str], list[float]]:
-    """Run the workload groups against the package in ``lib``, two processes at once. Returns
-    the last line of each failed group's error output (empty: all compiled) and each group's
-    wall seconds."""
+    """Compile the listed kernels of the package in ``lib``, a group of modules per process, two
+    at once. Returns the last line of each failed group's error output (empty: all compiled) and
+    each group's wall seconds."""
     sys.path.insert(0, str(HERE))
-    from kernel_workloads import GROUPS
+    from kernel_signatures import GROUPS
 
     t0 = time.perf_counter()
-    procs = [subprocess.Popen([sys.executable, str(WORKLOADS), *group], env=_child_env(lib),
+    procs = [subprocess.Popen([sys.executable, str(COMPILER), str(group)], env=_child_env(lib),
                               cwd=str(lib), stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
                               stderr=subprocess.PIPE, text=True)
-             for group in GROUPS]
+             for group in range(len(GROUPS))]
     seconds = [0.0] * len(procs)
     while not all(seconds):
         for i, p in enumerate(procs):
@@ -93,8 +95,8 @@ def compile_in(lib: Path) -> tuple[list[str], list[float]]:
     return errors, seconds
 
 
-def _remove_stale(now: float) -> None:
-    for d in Path(tempfile.gettempdir()).glob(STAGE_PREFIX + "*"):
+def _remove_stale(root: Path, now: float) -> None:
+    for d in (root / "build").glob(STAGE_PREFIX + "*"):
         try:
             if now - d.stat().st_mtime > STALE_SECONDS:
                 shutil.rmtree(d, ignore_errors=True)
@@ -108,8 +110,9 @@ def start(root: Path) -> None:
     if not wanted() or os.name != "posix":  # (a detached session and its pid check are POSIX)
         return
     try:
-        _remove_stale(time.time())
+        _remove_stale(root, time.time())
         stage = stage_dir(root)
+        stage.parent.mkdir(exist_ok=True)
         stage.mkdir()  # atomic: one build starts it
     except (OSError, ImportError):
         return

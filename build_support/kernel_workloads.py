@@ -1,18 +1,19 @@
 """The commands whose numba kernels are compiled ahead (at wheel build) and timed cold.
 
-Each workload is a ``trainbridge`` command line run in process. They are the
-issue-21 commands (HSLM-A envelope on the README deck, DIM Eurostar 31 speeds,
+Each workload is a ``trainbridge`` command line run in process. The kernels they call from
+Python, with their argument types, are ``kernel_signatures.txt``, which the wheel build compiles
+(``kernel_signatures.py``: recorded from these workloads, checked against them by the tests).
+They are the issue-21 commands (HSLM-A envelope on the README deck, DIM Eurostar 31 speeds,
 ``trainbridge check`` of a 20 m deck, ``examples/three_span.toml``) plus the
 paper's interaction models (SIM, DIM with unilateral contact, track
 irregularities) so that every kernel and specialisation a user meets is in the
-cache. Shared by ``setup.py`` (compile at build) and ``benchmarks/bench_compile.py``.
+cache. Used by ``kernel_signatures.py --record`` and ``benchmarks/bench_compile.py``.
 
-The speeds are thinned (a handful per command instead of every 1 km/h): a kernel compiles
-every function it calls at its first call, whatever the speed, so fewer speeds compile the same
-specialisations (the same cache files, checked) and spend less of the build computing.
+The speeds are thinned (a handful per command instead of every 1 km/h): a kernel is called with
+the same argument types at every speed, so a few speeds give the same kernels and compile times.
 
-Run one group: ``python build_support/kernel_workloads.py NAME [NAME...]`` (the
-``trainbridge`` package must be importable).
+Run some: ``python build_support/kernel_workloads.py NAME [NAME...]`` (the ``trainbridge``
+package must be importable).
 """
 
 from __future__ import annotations
@@ -123,17 +124,6 @@ WORKLOADS = [
     "envelope", "check", "three_span", "dim_eurostar", "sim", "sim_3modes", "dim_unilateral",
     "dimensionless",
 ]
-
-# two groups of about equal compile time, one process each at wheel build (seconds of each
-# workload with both cores compiling, 2026-12-24, quiet machine: the envelope 51 (sine travelling
-# loads and their load effects), three_span 23 (any-shape travelling loads, the envelope's load
-# effects); the DIM 51 (coupled DIM/SIM, which the SIM workloads then load), unilateral contact
-# 16, the dimensionless SIM 1). A kernel module is compiled in one group only.
-GROUPS = (
-    ["envelope", "check", "three_span"],
-    ["dim_eurostar", "sim", "sim_3modes", "dim_unilateral", "dimensionless"],
-)
-
 
 def run(name: str) -> int:
     """Run one workload in this process (stdout swallowed); its exit status."""

@@ -1,5 +1,6 @@
 """The wheel build's staged compile (build_support/kernel_precompile.py): begun early in a
-staging folder named after the sources' content, collected into the build folder by build_py.
+staging folder of the source tree's build folder named after the sources' content, collected
+into the build folder by build_py.
 The compile itself is replaced here by a stand-in that writes cache-like files: what is tested
 is the staging (which folder, when it is reused, when the build compiles in place instead)."""
 
@@ -22,8 +23,6 @@ def kp(monkeypatch, tmp_path):
     monkeypatch.syspath_prepend(str(ROOT / "build_support"))
     import kernel_precompile
 
-    monkeypatch.setattr(kernel_precompile.tempfile, "gettempdir", lambda: str(tmp_path / "tmp"))
-    (tmp_path / "tmp").mkdir()
     monkeypatch.delenv("TRAINBRIDGE_NO_PRECOMPILE", raising=False)
     return kernel_precompile
 
@@ -41,9 +40,11 @@ def test_the_stage_is_named_after_the_content_not_the_place(kp, tmp_path):
     a = kp.stage_dir(_tree(tmp_path / "a"))
     b = kp.stage_dir(_tree(tmp_path / "b"))
     c = kp.stage_dir(_tree(tmp_path / "c", "x = 2\n"))
-    assert a == b  # same sources elsewhere: the same compile
-    assert a != c  # one changed line: another compile
-    assert a.parent == tmp_path / "tmp" and a.name.startswith(kp.STAGE_PREFIX)
+    assert a.name == b.name  # same sources elsewhere: the same compile
+    assert a.name != c.name  # one changed line: another compile
+    assert a.parent == tmp_path / "a" / "build" and a.name.startswith(kp.STAGE_PREFIX)
+    # in the user's own tree, not a shared temporary folder another account could fill first
+    assert b.parent == tmp_path / "b" / "build"
 
 
 def test_a_finished_stage_is_copied_into_the_build_and_removed(kp, tmp_path, monkeypatch):
@@ -67,7 +68,7 @@ def test_a_finished_stage_is_copied_into_the_build_and_removed(kp, tmp_path, mon
 def test_a_stage_whose_compile_died_is_compiled_in_place(kp, tmp_path, monkeypatch):
     root = _tree(tmp_path / "src")
     stage = kp.stage_dir(root)
-    stage.mkdir()
+    stage.mkdir(parents=True)
     dead = subprocess.Popen([sys.executable, "-c", "pass"])
     dead.wait()
     (stage / "pid").write_text(str(dead.pid))  # finished, no "done": it stopped part way

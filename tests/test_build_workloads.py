@@ -1,32 +1,37 @@
-"""The wheel's build compiles the kernels by running build_support/kernel_workloads.py in
-the isolated build environment, which holds only pyproject's [build-system] requires. A
-workload that imports anything else fails there, and the build then ships no compiled
-kernels without failing (setup.py): every first run compiles again. This test runs the
-workloads with every other third-party package made unimportable."""
+"""The wheel's build compiles the kernels of build_support/kernel_signatures.txt in the isolated
+build environment, which holds only pyproject's [build-system] requires (numba, numpy). A kernel
+whose compilation needs anything else (SciPy's LAPACK behind ``np.linalg``, say) fails there, and
+the build then ships it uncompiled without failing: its first run compiles again. And a list that
+no longer matches what the commands call ships kernels nobody loads. Both are checked here."""
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 import textwrap
 import tomllib
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
+BUILD = ROOT / "build_support"
+
+pytestmark = pytest.mark.skipif(not (BUILD / "kernel_signatures.txt").exists(),
+                                reason="not a source checkout")
 
 
-def _build_requires() -> set[str]:
-    req = tomllib.loads((ROOT / "pyproject.toml").read_text())["build-system"]["requires"]
-    return {r.split(">")[0].split("<")[0].split("=")[0].strip().lower() for r in req}
+def _names(reqs) -> set[str]:
+    return {r.split(">")[0].split("<")[0].split("=")[0].split("[")[0].strip().lower() for r in reqs}
 
 
-def test_kernel_workloads_need_only_the_build_requirements(tmp_path):
-    allowed = _build_requires() | {"llvmlite"}  # numba's own
-    runtime = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["dependencies"]
-    names = {r.split(">")[0].split("<")[0].split("[")[0].strip().lower() for r in runtime}
-    blocked = sorted(names - allowed) + ["matplotlib", "pandas"]
-    assert "pydantic" not in blocked and "fatpack" in blocked  # the list means something
-    code = textwrap.dedent(f"""
+def _block_all_but_build_requirements() -> str:
+    pyproject = tomllib.loads((ROOT / "pyproject.toml").read_text())
+    allowed = _names(pyproject["build-system"]["requires"]) | {"llvmlite"}  # numba's own
+    blocked = sorted(_names(pyproject["project"]["dependencies"]) - allowed) + ["pandas"]
+    assert "scipy" in blocked and "pydantic" in blocked and "numba" not in blocked
+    return textwrap.dedent(f"""
         import importlib.abc, sys
         BLOCKED = {blocked!r}
 
@@ -37,12 +42,47 @@ def test_kernel_workloads_need_only_the_build_requirements(tmp_path):
                 return None
 
         sys.meta_path.insert(0, Block())
-        sys.path.insert(0, {str(ROOT / "build_support")!r})
-        import kernel_workloads as k
-        for name in ("check", "dimensionless"):
-            assert k.run(name) == 0, name
-        print("ok")
+        sys.path.insert(0, {str(BUILD)!r})
     """)
+
+
+@pytest.mark.slow
+def test_the_listed_kernels_compile_with_only_the_build_requirements(tmp_path):
+    """Every kernel module imports without SciPy or pydantic, and the unilateral contact's
+    kernel (the one that used LAPACK) and the dimensionless SIM's compile there, cold."""
+    code = _block_all_but_build_requirements() + textwrap.dedent("""
+        import importlib
+        import kernel_signatures as k
+        modules = sorted({m for m, _, _ in k.read()})
+        for m in modules:
+            importlib.import_module(m)
+        errors = k.compile_group(["trainbridge.solvers._unilateral_kernels",
+                                  "trainbridge.analysis.dimensionless._kernel"])
+        assert errors == [], errors
+        assert "scipy" not in sys.modules and "pydantic" not in sys.modules
+        print("ok", len(modules))
+    """)
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}  # a cold compile
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=900,
-                       cwd=tmp_path)
-    assert r.returncode == 0 and r.stdout.strip().endswith("ok"), r.stderr[-2000:]
+                       cwd=tmp_path, env=env)
+    assert r.returncode == 0 and r.stdout.split()[:1] == ["ok"], r.stderr[-2000:]
+    assert int(r.stdout.split()[1]) == 6
+    assert len(list((tmp_path / "cache").rglob("*.nbc"))) >= 2
+
+
+@pytest.mark.slow
+def test_the_list_is_what_the_commands_call():
+    """The workloads (the issue-21 commands and the interaction models) call exactly the listed
+    specialisations from Python: a kernel whose argument types changed must be recorded again
+    (``python build_support/kernel_signatures.py --record``)."""
+    sys.path.insert(0, str(BUILD))
+    try:
+        import kernel_signatures as k
+    finally:
+        sys.path.remove(str(BUILD))
+    r = subprocess.run([sys.executable, str(BUILD / "kernel_signatures.py"), "--called"],
+                       capture_output=True, text=True, timeout=1800)
+    assert r.returncode == 0, r.stderr[-2000:]
+    listed = [f"{m}:{f} {t}" for m, f, t in k.read()]
+    assert r.stdout.split("\n")[:-1] == listed
+    assert len(listed) >= 12 and all(k.parse_types(t) for _, _, t in k.read())

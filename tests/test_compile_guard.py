@@ -70,7 +70,7 @@ def test_every_kernel_module_goes_through_the_guarded_decorator():
     assert direct == []
 
 
-def test_the_wheel_build_compiles_every_workload_once():
+def test_the_wheel_build_compiles_every_kernel_module_in_one_group():
     import sys
     from pathlib import Path
 
@@ -79,8 +79,9 @@ def test_the_wheel_build_compiles_every_workload_once():
         pytest.skip("not a source checkout")
     sys.path.insert(0, str(root))
     try:
-        import kernel_workloads as kw
+        import kernel_signatures as ks
     finally:
         sys.path.remove(str(root))
-    flat = [n for g in kw.GROUPS for n in g]
-    assert sorted(flat) == sorted(kw.WORKLOADS) and len(set(flat)) == len(flat)
+    flat = [m for g in ks.GROUPS for m in g]
+    assert len(set(flat)) == len(flat)  # a module's callees compile in one process only
+    assert {m for m, _, _ in ks.read()} == set(flat)

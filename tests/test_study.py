@@ -187,6 +187,17 @@ def test_dask_local_cluster_gives_the_local_results(tmp_path, write_case):
     assert _stored(tmp_path / "cli.sqlite", "small") == _stored(local, "small")
 
 
+def test_a_cluster_without_dask_installed_is_refused_naming_the_scheduler(tmp_path, write_case,
+                                                                          monkeypatch):
+    """Dask is an optional extra: without it, --scheduler is one line naming the field."""
+    monkeypatch.setitem(sys.modules, "distributed", None)  # import distributed -> ImportError
+    st = S.load_study(write_case(DIMLESS))
+    with pytest.raises(InputError) as err:
+        S.run_study(st, tmp_path / "x.sqlite", scheduler="tcp://127.0.0.1:8786", progress=False)
+    assert err.value.field == "scheduler" and "trainbridge[cluster]" in str(err.value)
+    assert not (tmp_path / "x.sqlite").exists() or not _stored(tmp_path / "x.sqlite", "small")
+
+
 @pytest.mark.slow
 def test_killed_study_resumes_with_every_case_once(tmp_path, write_case):
     """SIGKILL the CLI mid-way; the rerun computes only the missing cases."""

@@ -519,3 +519,25 @@ def test_lagged_wheel_coupling_within_newton_tolerance(monkeypatch):
     tight = U.simulate(bridge, veh, 415.0 / 3.6, UNI)
     assert np.abs(res.contact_forces - tight.contact_forces).max() < 1e-4 * veh.loads.min()
     assert np.abs(res.displacement - tight.displacement).max() < 1e-7 * res.max_displacement
+
+
+def test_newton_jacobian_inverse_matches_lapack():
+    """The kernel's Gauss-Jordan inverse of ``I + S D`` against numpy's LAPACK inverse, on
+    matrices of that form (S symmetric positive definite, D >= 0 with zeros: wheels off the rail)
+    and on one that needs row exchanges."""
+    from trainbridge.solvers._unilateral_kernels import _invert
+
+    rng = np.random.default_rng(7)
+    for m in (1, 2, 5, 17, 40):
+        b = rng.normal(size=(m, m))
+        s = b @ b.T / m + np.eye(m)
+        d = rng.uniform(0.0, 50.0, m) * (rng.uniform(size=m) > 0.3)
+        a = np.eye(m) + s * d
+        inv = np.empty((m + 3, m + 3))
+        _invert(a.copy(), inv, m)
+        np.testing.assert_allclose(inv[:m, :m], np.linalg.inv(a), rtol=1e-10, atol=1e-12)
+        np.testing.assert_allclose(inv[:m, :m] @ a, np.eye(m), atol=1e-10)
+    perm = np.array([[0.0, 2.0, 1.0], [1.0, 0.0, 3.0], [4.0, 1.0, 0.0]])
+    inv = np.empty((3, 3))
+    _invert(perm.copy(), inv, 3)
+    np.testing.assert_allclose(inv @ perm, np.eye(3), atol=1e-14)

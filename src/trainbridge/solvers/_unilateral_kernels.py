@@ -146,7 +146,39 @@ def _jacobian_inverse(delta, g, a_mat, khat, ch, jinv, w0, w1):
                 s += a_mat[i, k] * a_mat[i, j] / khat[i]
             jac[kk, jj] = s * dj
         jac[jj, jj] += 1.0
-    jinv[:m, :m] = np.linalg.inv(jac)
+    _invert(jac, jinv, m)
+
+
+@njit(cache=True)
+def _invert(a, inv, m):
+    """``inv[:m, :m] = a^-1`` by Gauss-Jordan elimination with partial pivoting (``a`` is
+    overwritten). Written out rather than ``np.linalg.inv``, which needs SciPy's LAPACK where the
+    kernel is compiled; ``a = I + S D`` is a few dozen wheels at most and far from singular."""
+    for i in range(m):
+        for j in range(m):
+            inv[i, j] = 0.0
+        inv[i, i] = 1.0
+    for c in range(m):
+        p = c
+        best = abs(a[c, c])
+        for r in range(c + 1, m):
+            if abs(a[r, c]) > best:
+                best = abs(a[r, c])
+                p = r
+        if p != c:
+            for j in range(m):
+                a[c, j], a[p, j] = a[p, j], a[c, j]
+                inv[c, j], inv[p, j] = inv[p, j], inv[c, j]
+        scale = 1.0 / a[c, c]
+        for j in range(m):
+            a[c, j] *= scale
+            inv[c, j] *= scale
+        for r in range(m):
+            f = a[r, c]
+            if r != c and f != 0.0:
+                for j in range(m):
+                    a[r, j] -= f * a[c, j]
+                    inv[r, j] -= f * inv[c, j]
 
 
 @njit(cache=True, nogil=True)

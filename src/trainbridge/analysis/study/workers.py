@@ -222,8 +222,9 @@ def connect(scheduler, timeout: float = CONNECT_TIMEOUT):
     """
     try:
         from distributed import Client
-    except ImportError:  # pragma: no cover
-        raise InputError("scheduler", "dask.distributed is not installed") from None
+    except ImportError:
+        raise InputError("scheduler", "a Dask cluster needs dask.distributed, which this installation "
+                         "lacks: pip install 'trainbridge[cluster]'") from None
     if isinstance(scheduler, Client):
         return scheduler, False
     address = scheduler_address(scheduler)
@@ -239,9 +240,9 @@ def connect(scheduler, timeout: float = CONNECT_TIMEOUT):
 
 def run_dask(kind, tasks, scheduler, finished, limits=None) -> str:
     """Run ``tasks`` on a Dask cluster (address or client); ``finished(rows)`` per task."""
+    client, own = connect(scheduler)  # first: it refuses an installation without Dask
     from distributed import as_completed
 
-    client, own = connect(scheduler)
     try:
         futures = [client.submit(run_chunk, kind, t, limits, pure=False) for t in tasks]
         try:
