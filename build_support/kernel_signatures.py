@@ -29,13 +29,14 @@ HEADER = """\
 """
 
 GROUPS = (
-    ("trainbridge.solvers._sine_load_kernels", "trainbridge.solvers._force_kernels",
-     "trainbridge.solvers._general_load_kernels"),
-    ("trainbridge.solvers._coupled_kernels", "trainbridge.solvers._unilateral_kernels",
-     "trainbridge.analysis.dimensionless._kernel"),
+    ("trainbridge.solvers._sine_load_kernels", "trainbridge.solvers._general_load_kernels"),
+    ("trainbridge.solvers._force_kernels", "trainbridge.solvers._coupled_kernels",
+     "trainbridge.solvers._unilateral_kernels", "trainbridge.analysis.dimensionless._kernel"),
 )
 """Two groups of kernel modules of about equal compile time, one process each at wheel build (a
-kernel compiles the functions it calls; a module in one group only compiles them once)."""
+kernel compiles the functions it calls; a module in one group only compiles them once). Seconds
+alone, one after the other (2026-12-24): sine 22, any shapes 35; load effects 20, coupled 34,
+unilateral contact 14, dimensionless 1."""
 
 
 def read(path: Path = LIST) -> list[tuple[str, str, str]]:
