@@ -29,14 +29,25 @@ HEADER = """\
 """
 
 GROUPS = (
-    ("trainbridge.solvers._sine_load_kernels", "trainbridge.solvers._general_load_kernels"),
+    ("trainbridge.solvers._sine_load_kernels", "trainbridge.solvers._general_load_kernels",
+     "trainbridge.solvers._force_kernels:event_grid", "trainbridge.solvers._coupled_kernels:time_grid",
+     "trainbridge.solvers._coupled_kernels:grid_times"),
     ("trainbridge.solvers._force_kernels", "trainbridge.solvers._coupled_kernels",
      "trainbridge.solvers._unilateral_kernels", "trainbridge.analysis.dimensionless._kernel"),
 )
-"""Two groups of kernel modules of about equal compile time, one process each at wheel build (a
-kernel compiles the functions it calls; a module in one group only compiles them once). Seconds
-alone, one after the other (2026-12-24): sine 22, any shapes 35; load effects 20, coupled 34,
-unilateral contact 14, dimensionless 1."""
+"""Two groups of about equal compile time, one process each at wheel build: kernel modules, or
+``module:function`` for a kernel that calls nothing of its module (a kernel compiles the
+functions it calls, so a module's kernels that share them stay in one process). Seconds alone,
+one after the other (2026-12-24): sine 22, any shapes 35, the three small grids 7; the load
+effects' passage 16, coupled 31, unilateral contact 14, dimensionless 1."""
+
+
+def group_of(module: str, function: str) -> int:
+    """The group that compiles ``module:function``: the one naming it, else the one naming its module."""
+    for i, g in enumerate(GROUPS):
+        if f"{module}:{function}" in g:
+            return i
+    return next(i for i, g in enumerate(GROUPS) if module in g)
 
 
 def read(path: Path = LIST) -> list[tuple[str, str, str]]:
@@ -60,13 +71,13 @@ def parse_types(text: str) -> tuple:
     return value if isinstance(value, tuple) else (value,)
 
 
-def compile_group(modules) -> list[str]:
-    """Compile the listed specialisations of the kernels in ``modules``; the failures, one line each."""
+def compile_group(group: int) -> list[str]:
+    """Compile the listed specialisations of group ``group``; the failures, one line each."""
     import importlib
 
     errors = []
     for module, function, types in read():
-        if module not in modules:
+        if group_of(module, function) != group:
             continue
         try:
             getattr(importlib.import_module(module), function).compile(parse_types(types))
@@ -124,7 +135,7 @@ def _main(argv: list[str]) -> int:
         os._exit(0)
     errors = []
     for group in argv:
-        errors += compile_group(GROUPS[int(group)])
+        errors += compile_group(int(group))
     for e in errors:
         print(e, file=sys.stderr)
     sys.stderr.flush()

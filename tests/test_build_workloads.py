@@ -56,8 +56,9 @@ def test_the_listed_kernels_compile_with_only_the_build_requirements(tmp_path):
         modules = sorted({m for m, _, _ in k.read()})
         for m in modules:
             importlib.import_module(m)
-        errors = k.compile_group(["trainbridge.solvers._unilateral_kernels",
-                                  "trainbridge.analysis.dimensionless._kernel"])
+        k.read = lambda path=k.LIST, _read=k.read: [e for e in _read(path) if e[0] in (
+            "trainbridge.solvers._unilateral_kernels", "trainbridge.analysis.dimensionless._kernel")]
+        errors = k.compile_group(1)
         assert errors == [], errors
         assert "scipy" not in sys.modules and "pydantic" not in sys.modules
         print("ok", len(modules))

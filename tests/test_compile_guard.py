@@ -83,5 +83,15 @@ def test_the_wheel_build_compiles_every_kernel_module_in_one_group():
     finally:
         sys.path.remove(str(root))
     flat = [m for g in ks.GROUPS for m in g]
-    assert len(set(flat)) == len(flat)  # a module's callees compile in one process only
-    assert {m for m, _, _ in ks.read()} == set(flat)
+    assert len(set(flat)) == len(flat)
+    listed = ks.read()
+    assert {ks.group_of(m, f) for m, f, _ in listed} == set(range(len(ks.GROUPS)))  # no group idle
+    for entry in (e for e in flat if ":" in e):  # a kernel apart from its module calls nothing of it
+        module, function = entry.split(":")
+        assert (module, function) in {(m, f) for m, f, _ in listed}, entry
+        mod = __import__(module, fromlist=["_"])
+        calls = {c.co_name for c in getattr(mod, function).py_func.__code__.co_consts
+                 if hasattr(c, "co_name")}
+        names = set(getattr(mod, function).py_func.__code__.co_names)
+        own = {n for n, v in vars(mod).items() if getattr(v, "py_func", None) is not None}
+        assert not (names & own) and not calls, (entry, names & own)
