@@ -394,3 +394,22 @@ def test_cli_max_work_raises_the_limit_on_purpose():
     p = run_trainbridge("dimensionless", *args, "--max-work", "2.5e4", "--json")
     assert p.returncode == 0, p.stderr
     assert json.loads(p.stdout)["axle"] == 3
+
+
+def test_axles_stepped_from_their_entry_give_the_all_axle_integration():
+    """The kernel steps only the axles that have entered when the entry instants ascend; in any
+    other order it steps every axle. The same train given back to front must give the same
+    histories (columns permuted), to rounding: the axles at rest ahead of the bridge add nothing."""
+    from trainbridge.analysis.dimensionless._kernel import newmark_sim
+
+    p = D.DimensionlessParameters(eta=1.3, mu=0.05, ld=0.8, n_axles=9)
+    tau = p.entry_times()
+    h = p.time_step()
+    n_steps = int((tau[-1] + 1.0 / p.speed) / h) + 1
+    args = (p.eta, p.mu, p.mu1, p.speed, p.zeta, p.zeta_t)
+    xi, ratio = newmark_sim(*args, tau.copy(), h, n_steps)
+    xi_r, ratio_r = newmark_sim(*args, tau[::-1].copy(), h, n_steps)
+    np.testing.assert_allclose(xi, xi_r, rtol=1e-12, atol=1e-15 * np.max(np.abs(xi)))
+    np.testing.assert_allclose(ratio, ratio_r[:, ::-1], rtol=1e-12, atol=1e-13)
+    first_in = int(np.ceil(tau[4] / h))  # axle 5 at rest, F/P = 1 exactly, until it enters
+    assert np.all(ratio[: first_in - 1, 4] == 1.0) and np.any(ratio[first_in + 1 :, 4] != 1.0)

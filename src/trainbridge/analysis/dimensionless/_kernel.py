@@ -27,6 +27,11 @@ def newmark_sim(eta, mu, mu1, alpha, zeta, zeta_t, tau_k, h, n_steps):
     Parameters: fundamental parameters, entry instants ``tau_k`` (N,), step
     ``h`` and number of steps. Returns ``xi`` (n_steps+1,) and ``F/P``
     (n_steps+1, N); start at rest, unloaded bridge, ``tau = 0``.
+
+    An axle that has not reached the bridge is at rest on level rails (``phi_k = 0``, its state
+    zero, ``F/P = 1``) and adds exactly nothing to the bridge's row, so with the entry instants in
+    ascending order (front axle first) only the axles that have entered are stepped: the same
+    numbers, fewer operations.
     """
     n = tau_k.size
     pi = math.pi
@@ -50,12 +55,19 @@ def newmark_sim(eta, mu, mu1, alpha, zeta, zeta_t, tau_k, h, n_steps):
     r = np.zeros(n)
     xi_out = np.zeros(n_steps + 1)
     ratio_out = np.ones((n_steps + 1, n))
+    ordered = True
+    for k in range(1, n):
+        if tau_k[k] < tau_k[k - 1]:
+            ordered = False
+    n_in = 0 if ordered else n  # the axles stepped: those that have entered (all if unordered)
 
     for step in range(1, n_steps + 1):
         t = step * h
+        while n_in < n and t - tau_k[n_in] >= 0.0:
+            n_in += 1
         sum_phi = 0.0
         sum_phi2 = 0.0
-        for k in range(n):
+        for k in range(n_in):
             s = t - tau_k[k]
             if s >= 0.0 and s <= span_time:
                 f = math.sin(pi * alpha * s)
@@ -71,7 +83,7 @@ def newmark_sim(eta, mu, mu1, alpha, zeta, zeta_t, tau_k, h, n_steps):
         s00 = 1.0 + 2.0 * mu * mu1 * sum_phi2 + h2 * c_b + h4 * k_b
         num = r0
         den = s00
-        for k in range(n):
+        for k in range(n_in):
             ukp = u[k] + h * v[k] + h4 * a[k]
             vkp = v[k] + h2 * a[k]
             rk = -(c_t * (vkp - phi[k] * v0p) + k_t * (ukp - phi[k] * u0p))
@@ -81,7 +93,7 @@ def newmark_sim(eta, mu, mu1, alpha, zeta, zeta_t, tau_k, h, n_steps):
             num -= s0k * rk / s_kk
             den -= s0k * sk0 / s_kk
         a0_new = num / den
-        for k in range(n):
+        for k in range(n_in):
             ak = (r[k] + phi[k] * g_t * a0_new) / s_kk
             u[k] = u[k] + h * v[k] + h4 * (a[k] + ak)
             v[k] = v[k] + h2 * (a[k] + ak)
