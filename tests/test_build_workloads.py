@@ -46,20 +46,26 @@ def _block_all_but_build_requirements() -> str:
     """)
 
 
-@pytest.mark.slow
 def test_the_listed_kernels_compile_with_only_the_build_requirements(tmp_path):
-    """Every kernel module imports without SciPy or pydantic, and the unilateral contact's
-    kernel (the one that used LAPACK) and the dimensionless SIM's compile there, cold."""
+    """Every kernel module imports without SciPy or pydantic, none uses ``np.linalg`` (SciPy's
+    LAPACK at compile time), and a kernel and the unilateral contact's own inverse (written out
+    for that reason) compile there, cold."""
+    import re
+
     code = _block_all_but_build_requirements() + textwrap.dedent("""
         import importlib
+        import numpy as np
         import kernel_signatures as k
         modules = sorted({m for m, _, _ in k.read()})
         for m in modules:
             importlib.import_module(m)
-        k.read = lambda path=k.LIST, _read=k.read: [e for e in _read(path) if e[0] in (
-            "trainbridge.solvers._unilateral_kernels", "trainbridge.analysis.dimensionless._kernel")]
+        k.read = lambda path=k.LIST, _read=k.read: [
+            e for e in _read(path) if e[0] == "trainbridge.analysis.dimensionless._kernel"]
         errors = k.compile_group(1)
         assert errors == [], errors
+        from trainbridge.solvers._unilateral_kernels import _invert
+        inv = np.empty((3, 3))
+        _invert(np.array([[0.0, 2.0, 1.0], [1.0, 0.0, 3.0], [4.0, 1.0, 0.0]]), inv, 3)
         assert "scipy" not in sys.modules and "pydantic" not in sys.modules
         print("ok", len(modules))
     """)
@@ -69,6 +75,19 @@ def test_the_listed_kernels_compile_with_only_the_build_requirements(tmp_path):
     assert r.returncode == 0 and r.stdout.split()[:1] == ["ok"], r.stderr[-2000:]
     assert int(r.stdout.split()[1]) == 6
     assert len(list((tmp_path / "cache").rglob("*.nbc"))) >= 2
+    kernels = ROOT / "src" / "trainbridge"
+    for module in {m for m, _, _ in _read_list()}:
+        path = kernels.joinpath(*module.split(".")[1:]).with_suffix(".py")
+        assert not re.search(r"np\.linalg|numpy\.linalg", path.read_text()), path
+
+
+def _read_list():
+    sys.path.insert(0, str(BUILD))
+    try:
+        import kernel_signatures as k
+    finally:
+        sys.path.remove(str(BUILD))
+    return k.read()
 
 
 @pytest.mark.slow

@@ -32,7 +32,8 @@ def add_arguments(parser) -> None:
         "--scheduler",
         default=None,
         metavar="ADDRESS",
-        help="address of an existing Dask distributed scheduler (needs the [cluster] extra: pip install 'trainbridge[cluster]')",
+        help="address of an existing Dask distributed scheduler (needs the [cluster] extra: "
+        "pip install 'trainbridge[cluster]')",
     )
     run.add_argument(
         "--workers",
