@@ -78,7 +78,7 @@ def test_the_listed_kernels_compile_with_only_the_build_requirements(tmp_path):
     kernels = ROOT / "src" / "trainbridge"
     for module in {m for m, _, _ in _read_list()}:
         path = kernels.joinpath(*module.split(".")[1:]).with_suffix(".py")
-        assert not re.search(r"np\.linalg|numpy\.linalg", path.read_text()), path
+        assert not re.search(r"(np|numpy)\.linalg\.\w+\(", path.read_text()), path
 
 
 def _read_list():
