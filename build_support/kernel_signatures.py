@@ -31,15 +31,16 @@ HEADER = """\
 GROUPS = (
     ("trainbridge.solvers._sine_load_kernels", "trainbridge.solvers._general_load_kernels",
      "trainbridge.solvers._force_kernels:event_grid", "trainbridge.solvers._coupled_kernels:time_grid",
-     "trainbridge.solvers._coupled_kernels:grid_times"),
+     "trainbridge.solvers._coupled_kernels:grid_times", "trainbridge.analysis.dimensionless._kernel"),
     ("trainbridge.solvers._force_kernels", "trainbridge.solvers._coupled_kernels",
-     "trainbridge.solvers._unilateral_kernels", "trainbridge.analysis.dimensionless._kernel"),
+     "trainbridge.solvers._unilateral_kernels"),
 )
 """Two groups of about equal compile time, one process each at wheel build: kernel modules, or
 ``module:function`` for a kernel that calls nothing of its module (a kernel compiles the
 functions it calls, so a module's kernels that share them stay in one process). Seconds alone,
-one after the other (2026-12-24): sine 22, any shapes 35, the three small grids 7; the load
-effects' passage 16, coupled 31, unilateral contact 14, dimensionless 1."""
+one after the other (2026-12-24): sine 22, any shapes 35, the three small grids 7, dimensionless
+1; the load effects' passage 16, coupled 31, unilateral contact 14 (in the wheel build, both
+compiling: about 50-61 and 60-74 s)."""
 
 
 def group_of(module: str, function: str) -> int:

@@ -61,7 +61,7 @@ def test_the_listed_kernels_compile_with_only_the_build_requirements(tmp_path):
             importlib.import_module(m)
         k.read = lambda path=k.LIST, _read=k.read: [
             e for e in _read(path) if e[0] == "trainbridge.analysis.dimensionless._kernel"]
-        errors = k.compile_group(1)
+        errors = k.compile_group(k.group_of(*k.read()[0][:2]))
         assert errors == [], errors
         from trainbridge.solvers._unilateral_kernels import _invert
         inv = np.empty((3, 3))
