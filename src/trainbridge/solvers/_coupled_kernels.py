@@ -40,6 +40,7 @@ import math
 import numpy as np
 
 from ._compile import njit
+from ._dense import solve_small as _solve_small
 from ._modal_propagator import (
     MARGIN,
     SUB_STEP_PHASE,
@@ -170,39 +171,6 @@ def _chol_solve(lo, pat, c, n, x):
             k = pat[c, 1, i, e]
             s -= lo[c, k, i] * x[k]
         x[i] = s / lo[c, i, i]
-
-
-@njit(cache=True, _nrt=False)
-def _solve_small(a, b, n):
-    """Solve the n x n system ``a x = b`` in place (Gaussian elimination, partial pivoting); returns b."""
-    for col in range(n):
-        p = col
-        best = abs(a[col, col])
-        for r in range(col + 1, n):
-            if abs(a[r, col]) > best:
-                best = abs(a[r, col])
-                p = r
-        if p != col:
-            for j in range(n):
-                tmp = a[col, j]
-                a[col, j] = a[p, j]
-                a[p, j] = tmp
-            tmp = b[col]
-            b[col] = b[p]
-            b[p] = tmp
-        piv = a[col, col]
-        for r in range(col + 1, n):
-            f = a[r, col] / piv
-            if f != 0.0:
-                for j in range(col, n):
-                    a[r, j] -= f * a[col, j]
-                b[r] -= f * b[col]
-    for r in range(n - 1, -1, -1):
-        s = b[r]
-        for j in range(r + 1, n):
-            s -= a[r, j] * b[j]
-        b[r] = s / a[r, r]
-    return b
 
 
 @njit(cache=True, _nrt=False, inline="always")

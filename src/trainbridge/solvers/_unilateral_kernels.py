@@ -20,6 +20,7 @@ import math
 import numpy as np
 
 from ._compile import njit
+from ._dense import solve_small
 from ._newmark import correct, correct_from_displacement, modal_step, predict, prewarp
 from ._shape_kernels import evaluate as _eval_shapes
 
@@ -151,34 +152,19 @@ def _jacobian_inverse(delta, g, a_mat, khat, ch, jinv, w0, w1):
 
 @njit(cache=True)
 def _invert(a, inv, m):
-    """``inv[:m, :m] = a^-1`` by Gauss-Jordan elimination with partial pivoting (``a`` is
-    overwritten). Written out rather than ``np.linalg.inv``, which needs SciPy's LAPACK where the
-    kernel is compiled; ``a = I + S D`` is a few dozen wheels at most and far from singular."""
-    for i in range(m):
-        for j in range(m):
-            inv[i, j] = 0.0
-        inv[i, i] = 1.0
-    for c in range(m):
-        p = c
-        best = abs(a[c, c])
-        for r in range(c + 1, m):
-            if abs(a[r, c]) > best:
-                best = abs(a[r, c])
-                p = r
-        if p != c:
-            for j in range(m):
-                a[c, j], a[p, j] = a[p, j], a[c, j]
-                inv[c, j], inv[p, j] = inv[p, j], inv[c, j]
-        scale = 1.0 / a[c, c]
-        for j in range(m):
-            a[c, j] *= scale
-            inv[c, j] *= scale
-        for r in range(m):
-            f = a[r, c]
-            if r != c and f != 0.0:
-                for j in range(m):
-                    a[r, j] -= f * a[c, j]
-                    inv[r, j] -= f * inv[c, j]
+    """``inv[:m, :m] = a^-1``, a column at a time with the kernels' small dense solver (Gaussian
+    elimination, partial pivoting: :func:`._dense.solve_small`, the coupled models' own). Only the
+    full Newton step needs it, after four chord iterations failed; ``a = I + S D`` is a few dozen
+    wheels at most and far from singular."""
+    work = np.empty((m, m))
+    col = np.empty(m)
+    for j in range(m):
+        work[:, :] = a[:m, :m]
+        col[:] = 0.0
+        col[j] = 1.0
+        solve_small(work, col, m)
+        for i in range(m):
+            inv[i, j] = col[i]
 
 
 @njit(cache=True, nogil=True)
