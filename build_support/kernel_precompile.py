@@ -41,7 +41,7 @@ WAIT_SECONDS = 3600.0
 
 def wanted() -> bool:
     """False where the kernels are not compiled ahead: ``TRAINBRIDGE_NO_PRECOMPILE`` set, or no
-    workloads (a tree without build_support)."""
+    list of kernels (a tree without build_support)."""
     return not os.environ.get("TRAINBRIDGE_NO_PRECOMPILE") and SIGNATURES.exists()
 
 

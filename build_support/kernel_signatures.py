@@ -83,7 +83,8 @@ def compile_group(group: int) -> list[str]:
         try:
             getattr(importlib.import_module(module), function).compile(parse_types(types))
         except Exception as exc:  # noqa: BLE001 (a kernel that fails compiles on first use)
-            errors.append(f"{module}:{function}: {type(exc).__name__}: {str(exc).splitlines()[0][:200]}")
+            first = (str(exc).splitlines() or [""])[0][:200]
+            errors.append(f"{module}:{function}: {type(exc).__name__}: {first}")
     return errors
 
 

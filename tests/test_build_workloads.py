@@ -81,13 +81,17 @@ def test_the_listed_kernels_compile_with_only_the_build_requirements(tmp_path):
         assert not re.search(r"(np|numpy)\.linalg\.\w+\(", path.read_text()), path
 
 
-def _read_list():
+def _kernel_signatures():
     sys.path.insert(0, str(BUILD))
     try:
-        import kernel_signatures as k
+        import kernel_signatures
     finally:
         sys.path.remove(str(BUILD))
-    return k.read()
+    return kernel_signatures
+
+
+def _read_list():
+    return _kernel_signatures().read()
 
 
 @pytest.mark.slow
@@ -95,11 +99,7 @@ def test_the_list_is_what_the_commands_call():
     """The workloads (the issue-21 commands and the interaction models) call exactly the listed
     specialisations from Python: a kernel whose argument types changed must be recorded again
     (``python build_support/kernel_signatures.py --record``)."""
-    sys.path.insert(0, str(BUILD))
-    try:
-        import kernel_signatures as k
-    finally:
-        sys.path.remove(str(BUILD))
+    k = _kernel_signatures()
     r = subprocess.run([sys.executable, str(BUILD / "kernel_signatures.py"), "--called"],
                        capture_output=True, text=True, timeout=1800)
     assert r.returncode == 0, r.stderr[-2000:]
