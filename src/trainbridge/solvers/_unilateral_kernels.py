@@ -150,6 +150,13 @@ def _jacobian_inverse(delta, g, a_mat, khat, ch, jinv, w0, w1):
     _invert(jac, jinv, m)
 
 
+@njit(cache=True, _nrt=False)
+def _store_row(hist, n, x):
+    """``hist[n, :] = x``, as a loop: numba compiles a slice copy with its shape-mismatch message."""
+    for i in range(x.size):
+        hist[n, i] = x[i]
+
+
 @njit(cache=True)
 def _invert(a, inv, m):
     """``inv[:m, :m] = a^-1``, a column at a time with the kernels' small dense solver (Gaussian
@@ -159,8 +166,10 @@ def _invert(a, inv, m):
     work = np.empty((m, m))
     col = np.empty(m)
     for j in range(m):
-        work[:, :] = a[:m, :m]
-        col[:] = 0.0
+        for r in range(m):  # (loops, not slice copies: see _store_row)
+            col[r] = 0.0
+            for c in range(m):
+                work[r, c] = a[r, c]
         col[j] = 1.0
         solve_small(work, col, m)
         for i in range(m):
@@ -349,19 +358,20 @@ def integrate(
     # run-time integers and flags, not literals: a literal would compile a second specialisation
     first = np.int64(0)
     _outputs(out_mat, twist_mat, q, qdd, disp, acc, twist, first)
-    delta[:] = delta_hist[0, :]
-    for k in range(na):
+    for k in range(na):  # (loops, not slice copies: see _store_row)
+        delta[k] = delta_hist[0, k]
         d = delta[k]
         force[k] = ch * d * math.sqrt(d) if d > 0.0 else 0.0
         force_hist[0, k] = force[k]
     _offdiag_product(g_ptr, g_idx, g_val, force, goff, first, na)
-    fprev[:] = force
-    fref[:] = force
+    for k in range(na):
+        fprev[k] = force[k]
+        fref[k] = force[k]
     if store:
-        u_hist[0, :] = u
-        v_hist[0, :] = v
-        q_hist[0, :] = q
-        qd_hist[0, :] = qd
+        _store_row(u_hist, 0, u)
+        _store_row(v_hist, 0, v)
+        _store_row(q_hist, 0, q)
+        _store_row(qd_hist, 0, qd)
 
     iterations = 0
     refreshes = 0
@@ -553,8 +563,8 @@ def integrate(
             delta_hist[n + 1, k] = delta[k]
             force_hist[n + 1, k] = force[k]
         if store:
-            u_hist[n + 1, :] = u
-            v_hist[n + 1, :] = v
-            q_hist[n + 1, :] = q
-            qd_hist[n + 1, :] = qd
+            _store_row(u_hist, n + 1, u)
+            _store_row(v_hist, n + 1, v)
+            _store_row(q_hist, n + 1, q)
+            _store_row(qd_hist, n + 1, qd)
     return 0, iterations, refreshes, goff_refreshes
