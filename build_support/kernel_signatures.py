@@ -38,9 +38,11 @@ GROUPS = (
 """Two groups of about equal compile time, one process each at wheel build: kernel modules, or
 ``module:function`` for a kernel that calls nothing of its module (a kernel compiles the
 functions it calls, so a module's kernels that share them stay in one process). Seconds alone,
-one after the other (2026-12-24): sine 22, any shapes 35, the three small grids 7, dimensionless
-1; the load effects' passage 16, coupled 31, unilateral contact 14 (in the wheel build, both
-compiling: about 50-61 and 60-74 s)."""
+each module in its own process (2026-12-24, a quiet hour): sine 15.6, any shapes 23.0, load
+effects 13.7, coupled 25.3, unilateral contact 11.9, dimensionless 1.9; the two groups alone 39
+and 43 s (the second shares much between its modules); in the wheel build, both compiling, 44-50
+and 48-55 s. None of the other partitions tried was better: any shapes with coupled 53 / 38 s,
+sine with coupled 45 / 41 s, unilateral with any shapes 38 / 53 s."""
 
 
 def group_of(module: str, function: str) -> int:
