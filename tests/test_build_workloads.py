@@ -49,7 +49,8 @@ def _block_all_but_build_requirements() -> str:
 def test_the_listed_kernels_compile_with_only_the_build_requirements(tmp_path):
     """Every kernel module imports without SciPy or pydantic, none uses ``np.linalg`` (SciPy's
     LAPACK at compile time), and a kernel and the unilateral contact's own inverse (written out
-    for that reason) compile there, cold."""
+    for that reason) compile there, cold; the inverse without numba's shape-mismatch message (a
+    few seconds of the wheel's compile where it came in)."""
     import re
 
     code = _block_all_but_build_requirements() + textwrap.dedent("""
@@ -63,10 +64,20 @@ def test_the_listed_kernels_compile_with_only_the_build_requirements(tmp_path):
             e for e in _read(path) if e[0] == "trainbridge.analysis.dimensionless._kernel"]
         errors = k.compile_group(k.group_of(*k.read()[0][:2]))
         assert errors == [], errors
+        from numba.core import event
+        compiled = []
+        class Names(event.Listener):
+            def on_start(self, ev):
+                compiled.append(ev.data["dispatcher"].py_func.__qualname__)
+            def on_end(self, ev):
+                pass
+        event.register("numba:compile", Names())
         from trainbridge.solvers._unilateral_kernels import _invert
         inv = np.empty((3, 3))
         _invert(np.array([[0.0, 2.0, 1.0], [1.0, 0.0, 3.0], [4.0, 1.0, 0.0]]), inv, 3)
         assert "scipy" not in sys.modules and "pydantic" not in sys.modules
+        # loops, not slice copies: numba compiles a slice copy's shape-mismatch message with it
+        assert compiled[0] == "_invert" and not [c for c in compiled if "shape_context" in c], compiled
         print("ok", len(modules))
     """)
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}  # a cold compile
