@@ -9,7 +9,7 @@ pydantic, and is ready about 10 s sooner (docs/benchmarks.md).
     python build_support/kernel_signatures.py --record   # rewrite the list (a kernel's arguments changed)
     python build_support/kernel_signatures.py GROUP      # compile group 0 or 1 (the wheel build)
 
-The list is checked against the workloads by tests/test_build_precompile.py. A line that no longer
+The list is checked against the workloads by tests/test_build_workloads.py. A line that no longer
 parses or compiles (another numba release) is reported and skipped: that kernel compiles on first
 use, as without the list.
 """

@@ -5,9 +5,10 @@ Python, with their argument types, are ``kernel_signatures.txt``, which the whee
 (``kernel_signatures.py``: recorded from these workloads, checked against them by the tests).
 They are the issue-21 commands (HSLM-A envelope on the README deck, DIM Eurostar 31 speeds,
 ``trainbridge check`` of a 20 m deck, ``examples/three_span.toml``) plus the
-paper's interaction models (SIM, DIM with unilateral contact, track
-irregularities) so that every kernel and specialisation a user meets is in the
-cache. Used by ``kernel_signatures.py --record`` and ``benchmarks/bench_compile.py``.
+paper's interaction models (SIM, DIM with unilateral contact) so that every kernel and
+specialisation a user meets is in the cache. Track irregularities need no workload of their own:
+the kernels take the same argument types with them (on smooth rails the rail arrays are
+stand-ins of those types). Used by ``kernel_signatures.py --record`` and ``benchmarks/bench_compile.py``.
 
 The speeds are thinned (a handful per command instead of every 1 km/h): a kernel is called with
 the same argument types at every speed, so a few speeds give the same kernels and compile times.

@@ -522,7 +522,7 @@ def test_lagged_wheel_coupling_within_newton_tolerance(monkeypatch):
 
 
 def test_newton_jacobian_inverse_matches_lapack():
-    """The kernel's Gauss-Jordan inverse of ``I + S D`` against numpy's LAPACK inverse, on
+    """The kernel's inverse of ``I + S D`` (a column at a time) against numpy's LAPACK inverse, on
     matrices of that form (S symmetric positive definite, D >= 0 with zeros: wheels off the rail)
     and on one that needs row exchanges."""
     from trainbridge.solvers._unilateral_kernels import _invert
